@@ -1,0 +1,22 @@
+# Every target sets up what it needs: its own virtualenv with the package in it.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: test lint videos clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+test: $(STAMP)
+	$(BIN)/ruff check afterimage_video tests bench
+	$(BIN)/ruff format --check afterimage_video tests bench
+	$(BIN)/mypy afterimage_video
+	$(BIN)/pytest -q
+
+clean:
+	rm -rf $(VENV) build *.egg-info

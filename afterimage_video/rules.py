@@ -1,0 +1,196 @@
+"""Rule sets: the (bias, trigger) -> afterimage-rank pairs of Section 2.4.
+
+A rule set is a partial function f_r : I x I -> A, given as the list of its
+pairs. Ranks number the afterimage intensities a_1 < ... < a_|A| from 1, the
+way the paper names them; intensities are display intensities in [0, 1].
+"""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .errors import RuleSetError
+
+
+@dataclass(frozen=True, order=True)
+class Pair:
+    """One arrow of a rule-set diagram: bias b then trigger t gives level a_rank."""
+
+    bias: float
+    trigger: float
+    rank: int
+
+
+@dataclass(frozen=True)
+class RuleSet:
+    name: str
+    pairs: tuple[Pair, ...]
+
+    @property
+    def levels(self) -> int:
+        """|A|, the number of afterimage intensities the rule set produces."""
+        return max(pair.rank for pair in self.pairs)
+
+    @property
+    def bias_intensities(self) -> tuple[float, ...]:
+        """The set B of Section 2.4.1, dark to light."""
+        return tuple(sorted({pair.bias for pair in self.pairs}))
+
+    @property
+    def trigger_intensities(self) -> tuple[float, ...]:
+        """The set T of Section 2.4.1, dark to light."""
+        return tuple(sorted({pair.trigger for pair in self.pairs}))
+
+    def pairs_for_rank(self, rank: int) -> tuple[Pair, ...]:
+        return tuple(pair for pair in self.pairs if pair.rank == rank)
+
+    def as_triples(self) -> list[list[float | int]]:
+        """The pairs as [b, t, rank] lists, the form of the manifest and of rule-set files."""
+        return [[pair.bias, pair.trigger, pair.rank] for pair in self.pairs]
+
+
+def to_grey(intensity: float) -> int:
+    """The 8-bit grey that displays an intensity: round(intensity x 255), halves up."""
+    return int(intensity * 255 + 0.5)
+
+
+def _pairs(*triples: tuple[float, float, int]) -> tuple[Pair, ...]:
+    return tuple(Pair(b, t, a) for b, t, a in triples)
+
+
+# Section 2.4, exactly as the paper gives them (b, t -> rank of a, a_1 darkest).
+BUILTIN_RULE_SETS: dict[str, RuleSet] = {
+    rules.name: rules
+    for rules in (
+        RuleSet("f1", _pairs((1, 0.25, 1), (0, 0.25, 2))),
+        RuleSet("f2", _pairs((0, 0, 1), (1, 1, 2), (0, 0.87, 2), (1, 0.15, 1))),
+        RuleSet("f3", _pairs((1, 0.37, 1), (0, 0.37, 2), (1, 0.63, 2), (0, 0.63, 3))),
+        RuleSet("f4", _pairs((1, 0.52, 1), (0.39, 0.39, 1), (0, 0.48, 2), (0.62, 0.62, 2))),
+        RuleSet("f5", _pairs((1, 0.57, 1), (0.43, 0.43, 1), (0, 0.43, 2), (0.57, 0.57, 2))),
+        RuleSet("f6", _pairs((1, 0.52, 1), (0, 0.25, 1), (0, 0.48, 2), (1, 0.74, 2))),
+    )
+}
+
+
+def rule_set_from_triples(name: str, triples: Sequence[Any], where: str) -> RuleSet:
+    """Check raw [b, t, rank] triples and build a rule set; `where` names the source in errors."""
+    if not isinstance(triples, Sequence) or isinstance(triples, str) or not triples:
+        message = f"{where}: 'pairs' must be a non-empty list of [bias, trigger, level] triples"
+        raise RuleSetError(message)
+    pairs = tuple(_checked_pair(raw, where, index) for index, raw in enumerate(triples, 1))
+    rules = RuleSet(name, pairs)
+    check_rule_set(rules, where)
+    return rules
+
+
+def _checked_pair(raw: Any, where: str, index: int) -> Pair:
+    if not isinstance(raw, Sequence) or isinstance(raw, str) or len(raw) != 3:
+        message = f"{where}: pair {index} is {raw!r}; write it as [bias, trigger, level]"
+        raise RuleSetError(message)
+    bias, trigger, rank = raw
+    for label, value in (("bias", bias), ("trigger", trigger)):
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            message = f"{where}: pair {index} {raw!r}: {label} {value!r} is not a number"
+            raise RuleSetError(message)
+        if not 0 <= value <= 1:
+            message = f"{where}: pair {index} {raw!r}: {label} {value} is outside [0, 1]"
+            raise RuleSetError(message)
+    if isinstance(rank, bool) or not isinstance(rank, int) or rank < 1:
+        message = f"{where}: pair {index} {raw!r}: level {rank!r} must be a whole number >= 1"
+        raise RuleSetError(message)
+    return Pair(float(bias), float(trigger), rank)
+
+
+def check_rule_set(rules: RuleSet, where: str) -> None:
+    """The definition of a rule set (Section 2.4): a surjective partial function onto n > 1 levels.
+
+    Also refused: a pair listed twice, and two intensities that the display
+    cannot tell apart because they round to the same 8-bit grey.
+    """
+    seen: dict[tuple[float, float], Pair] = {}
+    for pair in rules.pairs:
+        key = (pair.bias, pair.trigger)
+        if key in seen:
+            earlier = seen[key]
+            if earlier.rank == pair.rank:
+                message = f"{where}: pair {describe_pair(pair)} is listed twice"
+            else:
+                message = (
+                    f"{where}: pairs {describe_pair(earlier)} and {describe_pair(pair)} give one (bias, trigger)"
+                    " two levels; a rule set is a function"
+                )
+            raise RuleSetError(message)
+        seen[key] = pair
+    levels = rules.levels
+    missing = sorted(set(range(1, levels + 1)) - {pair.rank for pair in rules.pairs})
+    if missing:
+        names = ", ".join(f"a{rank}" for rank in missing)
+        message = (
+            f"{where}: no pair produces {names}; levels must be numbered 1..{levels}"
+            " with every level produced"
+        )
+        raise RuleSetError(message)
+    if levels < 2:
+        message = f"{where}: a rule set needs at least 2 afterimage levels, this one has 1"
+        raise RuleSetError(message)
+    _check_distinct_greys(rules, where)
+
+
+def _check_distinct_greys(rules: RuleSet, where: str) -> None:
+    intensities = sorted({pair.bias for pair in rules.pairs} | {p.trigger for p in rules.pairs})
+    for darker, lighter in zip(intensities, intensities[1:], strict=False):
+        if to_grey(darker) == to_grey(lighter):
+            message = (
+                f"{where}: intensities {darker} and {lighter} both display as grey"
+                f" {to_grey(darker)}; make them differ by at least 1/255"
+            )
+            raise RuleSetError(message)
+
+
+def describe_pair(pair: Pair) -> str:
+    """A pair the way the paper writes it: (b, t) -> a_rank."""
+    return f"({_number(pair.bias)}, {_number(pair.trigger)}) -> a{pair.rank}"
+
+
+def _number(value: float) -> str:
+    return f"{value:g}"
+
+
+def load_rule_set_file(path: Path) -> RuleSet:
+    """Read a rule set from TOML: ``pairs = [[bias, trigger, level], ...]``, optional ``name``."""
+    try:
+        document = tomllib.loads(path.read_text(encoding="utf-8"))
+    except OSError as error:
+        message = f"{path}: cannot read rule set: {error.strerror}"
+        raise RuleSetError(message) from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
+        message = f"{path}: not a valid TOML file: {error}"
+        raise RuleSetError(message) from None
+    unknown = sorted(set(document) - {"name", "pairs"})
+    if unknown:
+        message = f"{path}: unknown key {unknown[0]!r}; a rule-set file has 'name' and 'pairs'"
+        raise RuleSetError(message)
+    name = document.get("name", path.stem)
+    if not isinstance(name, str) or not name:
+        message = f"{path}: 'name' must be a non-empty string"
+        raise RuleSetError(message)
+    if "pairs" not in document:
+        message = f"{path}: missing key 'pairs' = [[bias, trigger, level], ...]"
+        raise RuleSetError(message)
+    return rule_set_from_triples(name, document["pairs"], str(path))
+
+
+def resolve_rule_set(name_or_path: str) -> RuleSet:
+    """A built-in rule set by name (f1..f6), or a rule-set TOML file by path."""
+    if name_or_path in BUILTIN_RULE_SETS:
+        return BUILTIN_RULE_SETS[name_or_path]
+    path = Path(name_or_path)
+    if path.suffix.lower() == ".toml" or path.exists():
+        return load_rule_set_file(path)
+    known = ", ".join(BUILTIN_RULE_SETS)
+    message = f"unknown rule set {name_or_path!r}: use one of {known} or a .toml file"
+    raise RuleSetError(message)
