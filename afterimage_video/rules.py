@@ -7,6 +7,7 @@ way the paper names them; intensities are display intensities in [0, 1].
 
 from __future__ import annotations
 
+import itertools
 import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -120,8 +121,8 @@ def check_rule_set(rules: RuleSet, where: str) -> None:
                 message = f"{where}: pair {describe_pair(pair)} is listed twice"
             else:
                 message = (
-                    f"{where}: pairs {describe_pair(earlier)} and {describe_pair(pair)} give one (bias, trigger)"
-                    " two levels; a rule set is a function"
+                    f"{where}: pairs {describe_pair(earlier)} and {describe_pair(pair)} give"
+                    " one (bias, trigger) two levels; a rule set is a function"
                 )
             raise RuleSetError(message)
         seen[key] = pair
@@ -142,7 +143,7 @@ def check_rule_set(rules: RuleSet, where: str) -> None:
 
 def _check_distinct_greys(rules: RuleSet, where: str) -> None:
     intensities = sorted({pair.bias for pair in rules.pairs} | {p.trigger for p in rules.pairs})
-    for darker, lighter in zip(intensities, intensities[1:], strict=False):
+    for darker, lighter in itertools.pairwise(intensities):
         if to_grey(darker) == to_grey(lighter):
             message = (
                 f"{where}: intensities {darker} and {lighter} both display as grey"

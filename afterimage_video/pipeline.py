@@ -1,0 +1,76 @@
+"""The one place that calls the stages in order: shapes -> targets -> rule set -> images.
+
+Settings arrive as a frozen :class:`RenderSettings`; the result is a frozen
+:class:`Rendered` holding every intermediate value, for writers and tests.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .encode import encode_sequence
+from .grid import Geometry
+from .images import Crosshair, bias_image, check_blur, target_image, trigger_image
+from .rules import BUILTIN_RULE_SETS, RuleSet
+from .target import TargetSpec, target_grid
+
+Grid = np.ndarray[Any, np.dtype[np.int64]]
+Intensities = np.ndarray[Any, np.dtype[np.float64]]
+RGB = np.ndarray[Any, np.dtype[np.uint8]]
+
+DEFAULT_BLUR = 13
+DEFAULT_SEED = 0
+
+
+@dataclass(frozen=True)
+class RenderSettings:
+    """Everything that decides the images; the paper's values are the defaults (Section 2)."""
+
+    targets: tuple[TargetSpec, ...]
+    rules: RuleSet = BUILTIN_RULE_SETS["f6"]
+    seed: int = DEFAULT_SEED
+    geometry: Geometry = field(default_factory=Geometry)
+    blur: int = DEFAULT_BLUR
+    crosshair: Crosshair = field(default_factory=Crosshair)
+
+
+@dataclass(frozen=True)
+class Rendered:
+    settings: RenderSettings
+    targets: tuple[Grid, ...]
+    bias: Intensities
+    triggers: tuple[Intensities, ...]
+    bias_image: RGB
+    trigger_images: tuple[RGB, ...]
+    target_images: tuple[RGB, ...]
+
+    def stills(self) -> dict[str, RGB]:
+        """The still images by file name: bias.png, trigger-K.png, target-K.png."""
+        named = {"bias.png": self.bias_image}
+        for k, image in enumerate(self.trigger_images, 1):
+            named[f"trigger-{k}.png"] = image
+        for k, image in enumerate(self.target_images, 1):
+            named[f"target-{k}.png"] = image
+        return named
+
+
+def render(settings: RenderSettings) -> Rendered:
+    """Targets to the bias image and one blurred trigger image per target."""
+    geometry, rules = settings.geometry, settings.rules
+    check_blur(settings.blur, geometry.square)
+    targets = tuple(target_grid(spec, geometry, rules.levels) for spec in settings.targets)
+    encoded = encode_sequence(targets, rules, settings.seed)
+    return Rendered(
+        settings=settings,
+        targets=targets,
+        bias=encoded.bias,
+        triggers=encoded.triggers,
+        bias_image=bias_image(encoded.bias, geometry, settings.crosshair),
+        trigger_images=tuple(
+            trigger_image(t, geometry, settings.blur, settings.crosshair) for t in encoded.triggers
+        ),
+        target_images=tuple(target_image(t, rules.levels, geometry) for t in targets),
+    )
