@@ -68,3 +68,42 @@ def target_grid(spec: TargetSpec, geometry: Geometry, levels: int) -> Grid:
         message = f"{spec.label} covers no cell at this square size; use a larger letter height"
         raise ShapeError(message)
     return grid
+
+
+_TEXT_KEYS = {"text", "font", "letter_height", "level", "background"}
+
+
+def target_from_entry(entry: dict[str, Any], where: str, base: Path) -> TargetSpec:
+    """One target from a preset table such as ``{text = "hello", level = 2}``.
+
+    `where` names the file and entry in error messages; relative file names
+    (fonts, drawings) are taken relative to `base`, the preset's folder.
+    """
+    if "text" not in entry:
+        message = f"{where}: a target needs a shape key: 'text'"
+        raise ShapeError(message)
+    unknown = sorted(set(entry) - _TEXT_KEYS)
+    if unknown:
+        known = ", ".join(sorted(_TEXT_KEYS))
+        message = f"{where}: unknown key {unknown[0]!r} for a text target; known: {known}"
+        raise ShapeError(message)
+    word = entry["text"]
+    if not isinstance(word, str):
+        message = f"{where}: 'text' must be a string, not {word!r}"
+        raise ShapeError(message)
+    font = entry.get("font")
+    return TextTarget(
+        word=word,
+        font=None if font is None else base / str(font),
+        letter_height=float(entry.get("letter_height", DEFAULT_LETTER_HEIGHT)),
+        level=_optional_int(entry, "level", where),
+        background=_optional_int(entry, "background", where),
+    )
+
+
+def _optional_int(entry: dict[str, Any], key: str, where: str) -> int | None:
+    value = entry.get(key)
+    if value is not None and (isinstance(value, bool) or not isinstance(value, int)):
+        message = f"{where}: {key!r} must be a whole number (a level rank), not {value!r}"
+        raise ShapeError(message)
+    return value
