@@ -23,6 +23,7 @@ from fontTools.pens.transformPen import TransformPen
 from fontTools.ttLib import TTFont, TTLibError
 
 from .errors import FitError, FontError
+from .fit import NO_OFFSET, Offset, box_origin
 from .grid import Geometry
 
 SUPERSAMPLING = 8
@@ -94,8 +95,14 @@ def _draw_run(run: tuple[tuple[str, float], ...], glyph_set: Any, pen: Any) -> N
         glyph_set[name].draw(TransformPen(pen, (1, 0, 0, 1, x, 0)))
 
 
-def layout_word(word: str, geometry: Geometry, font_path: Path, letter_height: float) -> Layout:
-    """Place a word centred on the crosshair; refuse one that does not fit the grid."""
+def layout_word(
+    word: str,
+    geometry: Geometry,
+    font_path: Path,
+    letter_height: float,
+    offset: Offset = NO_OFFSET,
+) -> Layout:
+    """Place a word centred on the crosshair, moved by `offset` cells; refuse one off the grid."""
     if not word.strip():
         message = "text is empty; give a word with --text"
         raise FitError(message)
@@ -122,11 +129,13 @@ def layout_word(word: str, geometry: Geometry, font_path: Path, letter_height: f
             " use a shorter word, a smaller --square or a smaller --letter-height"
         )
         raise FitError(message)
+    hint = "use a smaller --offset, a shorter word or a smaller --letter-height"
+    left, top = box_origin(width, height, geometry, offset, f"text {word!r}", hint)
     return Layout(
         glyphs=run,
         cells_per_unit=cells_per_unit,
-        left_cell=geometry.columns_left - width // 2,
-        top_cell=geometry.rows_above - height // 2,
+        left_cell=left,
+        top_cell=top,
         bounds=(xmin, ymin, xmax, ymax),
     )
 
@@ -136,10 +145,11 @@ def word_coverage(
     geometry: Geometry,
     font_path: Path | None = None,
     letter_height: float = DEFAULT_LETTER_HEIGHT,
+    offset: Offset = NO_OFFSET,
 ) -> np.ndarray[Any, np.dtype[np.float64]]:
     """Fraction of every cell that the word's ink covers, shape (rows, columns)."""
     path = font_path if font_path is not None else grid_font_path()
-    layout = layout_word(word, geometry, path, letter_height)
+    layout = layout_word(word, geometry, path, letter_height, offset)
     font = load_font(path)
     glyph_set = font.getGlyphSet()
     pen = FreeTypePen(glyph_set)

@@ -1,0 +1,96 @@
+"""Where a drawing lands on the grid: its size in cells and its cell offset from the crosshair.
+
+A drawing's ink box (SVG) or pixel box (bitmap) is scaled, keeping its
+proportions, either to the largest size that leaves ``MARGIN`` cells free at
+every border of the grid (the default, ``fit = None``) or so that its larger
+side spans ``fit`` cells. Like text, the box then takes whole cells
+(ceil(width) x ceil(height)), is centred on the grid corner at the crosshair
+(the extra cell of an odd count going right of / below it), and is moved by
+``offset`` = (columns right, rows down). Its top-left corner sits on a cell
+corner, so a drawing whose size is a whole number of cells covers whole cells.
+A box reaching past the grid is refused, not clipped.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .errors import FitError
+from .grid import Geometry
+
+MARGIN = 2
+Offset = tuple[int, int]
+NO_OFFSET: Offset = (0, 0)
+
+
+@dataclass(frozen=True)
+class Placement:
+    """Drawing units to cells: cell column = (x - x0) * scale + left, row likewise from y0, top."""
+
+    scale: float
+    x0: float
+    y0: float
+    left: int
+    top: int
+    columns: int
+    rows: int
+
+
+def box_origin(
+    columns: int,
+    rows: int,
+    geometry: Geometry,
+    offset: Offset,
+    what: str,
+    hint: str = "use a smaller --fit, a smaller --offset or a smaller --square",
+) -> Offset:
+    """Top-left cell of a box of whole cells centred on the crosshair and moved by `offset`."""
+    left = geometry.columns_left - columns // 2 + offset[0]
+    top = geometry.rows_above - rows // 2 + offset[1]
+    if left < 0 or top < 0 or left + columns > geometry.columns or top + rows > geometry.rows:
+        message = (
+            f"{what} takes {columns} x {rows} cells (columns x rows) at offset"
+            f" {offset[0]},{offset[1]} and reaches past the grid of {geometry.columns} x"
+            f" {geometry.rows} cells ({geometry.width}x{geometry.height} px at square"
+            f" {geometry.square}): {hint}"
+        )
+        raise FitError(message)
+    return left, top
+
+
+def fit_scale(width: float, height: float, geometry: Geometry, fit: int | None, what: str) -> float:
+    """Cells per drawing unit for a drawing of this size."""
+    if width <= 0 and height <= 0:
+        message = f"{what} has no extent: it draws a single point"
+        raise FitError(message)
+    if fit is not None:
+        if fit < 1:
+            message = f"{what}: fit {fit} must be a whole number of cells >= 1"
+            raise FitError(message)
+        return fit / max(width, height)
+    margin = MARGIN if min(geometry.columns, geometry.rows) > 2 * MARGIN else 0
+    room = (geometry.columns - 2 * margin, geometry.rows - 2 * margin)
+    scales = [r / extent for r, extent in zip(room, (width, height), strict=True) if extent > 0]
+    return min(scales)
+
+
+def whole_cells(extent_in_cells: float) -> int:
+    # A hair of tolerance keeps exact sizes (e.g. 20.0 cells) from rounding up a cell.
+    return max(1, math.ceil(extent_in_cells - 1e-9))
+
+
+def place_drawing(
+    bounds: tuple[float, float, float, float],
+    geometry: Geometry,
+    fit: int | None,
+    offset: Offset,
+    what: str,
+) -> Placement:
+    """Scale and place a drawing with ink box (xmin, ymin, xmax, ymax), y pointing down."""
+    xmin, ymin, xmax, ymax = bounds
+    scale = fit_scale(xmax - xmin, ymax - ymin, geometry, fit, what)
+    columns = whole_cells((xmax - xmin) * scale)
+    rows = whole_cells((ymax - ymin) * scale)
+    left, top = box_origin(columns, rows, geometry, offset, what)
+    return Placement(scale, xmin, ymin, left, top, columns, rows)

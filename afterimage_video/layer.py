@@ -1,0 +1,31 @@
+"""What every shape source produces: a rank per cell, and which cells the shape itself covers.
+
+The ranks are the target grid; `drawn` marks the cells that the shape's ink
+(not its background) covers, which is what a symbol lays over a pattern and
+what tells a shape too small to cover any cell.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+Grid = np.ndarray[Any, np.dtype[np.int64]]
+Mask = np.ndarray[Any, np.dtype[np.bool_]]
+Floats = np.ndarray[Any, np.dtype[np.float64]]
+
+
+@dataclass(frozen=True)
+class Layer:
+    """A shape on the grid: `ranks` (1..|A|) for every cell, `drawn` where the shape is."""
+
+    ranks: Grid
+    drawn: Mask
+
+
+def uniform_level(ranks: Grid) -> int | None:
+    """The one level of a grid whose cells are all alike, else None."""
+    first = int(ranks.flat[0])
+    return first if bool(np.all(ranks == first)) else None
