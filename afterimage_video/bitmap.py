@@ -1,0 +1,118 @@
+"""Bitmaps to target grids: greys resampled to the cells by area average, then quantised.
+
+The image (PNG, JPEG, GIF, BMP, TIFF or WebP; its first frame) is scaled to
+its place on the grid like any drawing (see :mod:`fit`), keeping its pixels'
+proportions. Each cell's lightness is the mean over its area of the pixels'
+lightness (Rec. 709 luma of the stored sRGB values, see :mod:`lightness`),
+transparent pixels and the part of a cell outside the image counting as the
+background level's grey. The mean then picks a level: the nearest one, or by
+thresholds. Cells outside the image keep the background level; a cell is
+`drawn` where opaque pixels cover at least half of it.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from PIL import Image, UnidentifiedImageError
+
+from .errors import ShapeError
+from .fit import Offset, place_drawing
+from .grid import Geometry
+from .layer import Floats, Layer
+from .lightness import level_lightness, nearest_levels, pixel_lightness, threshold_levels
+
+MAX_PIXELS = 4096 * 4096
+FORMATS = ("PNG", "JPEG", "GIF", "BMP", "TIFF", "WEBP")
+
+
+@dataclass(frozen=True)
+class Picture:
+    """An image as lightness and opacity per pixel, both in [0, 1], shape (height, width)."""
+
+    name: str
+    lightness: Floats
+    alpha: Floats
+
+
+def picture_from_image(image: Image.Image, name: str) -> Picture:
+    """Pillow's image to lightness and alpha; 16-bit greys keep their full range."""
+    if image.mode.startswith("I;16"):
+        grey = np.asarray(image, dtype=np.float64) / 65535.0
+        return Picture(name, grey, np.ones_like(grey))
+    if image.mode in ("I", "F"):
+        message = f"{name}: pixel mode {image.mode} (32-bit) is not supported; save 8 or 16 bit"
+        raise ShapeError(message)
+    rgba = np.asarray(image.convert("RGBA"), dtype=np.float64) / 255.0
+    return Picture(name, pixel_lightness(rgba[..., :3]), rgba[..., 3])
+
+
+def read_picture(path: Path) -> Picture:
+    """Open an image, refusing one whose pixel count is over MAX_PIXELS before decoding it."""
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", Image.DecompressionBombWarning)
+            with Image.open(path, formats=FORMATS) as image:
+                width, height = image.size
+                if width * height > MAX_PIXELS:
+                    message = (
+                        f"{path}: {width} x {height} pixels is more than the {MAX_PIXELS:,}"
+                        " allowed; scale the image down"
+                    )
+                    raise ShapeError(message)
+                image.load()
+                return picture_from_image(image, str(path))
+    except FileNotFoundError:
+        message = f"{path}: image file not found"
+        raise ShapeError(message) from None
+    except UnidentifiedImageError:
+        message = f"{path}: not an image in one of the formats {', '.join(FORMATS)}"
+        raise ShapeError(message) from None
+    except (Image.DecompressionBombError, Image.DecompressionBombWarning):
+        message = f"{path}: too many pixels (more than {MAX_PIXELS:,}); scale the image down"
+        raise ShapeError(message) from None
+    except (OSError, ValueError, SyntaxError) as error:
+        message = f"{path}: cannot read the image: {error}"
+        raise ShapeError(message) from None
+
+
+def area_weights(first: int, scale: float, pixels: int, cells: int) -> Floats:
+    """(cells, pixels): the fraction of each cell that each pixel covers along one axis.
+
+    Pixel p spans cell coordinates first + p * scale .. first + (p + 1) * scale.
+    """
+    cell_start = np.arange(cells, dtype=np.float64)[:, None]
+    pixel_start = first + np.arange(pixels, dtype=np.float64)[None, :] * scale
+    overlap = np.minimum(cell_start + 1, pixel_start + scale) - np.maximum(cell_start, pixel_start)
+    return np.asarray(np.clip(overlap, 0.0, None), dtype=np.float64)
+
+
+def picture_layer(
+    picture: Picture,
+    geometry: Geometry,
+    levels: int,
+    background: int,
+    fit: int | None,
+    offset: Offset,
+    thresholds: Sequence[float] | None,
+) -> Layer:
+    """The picture's level per cell (see module doc)."""
+    height, width = picture.lightness.shape
+    placement = place_drawing((0.0, 0.0, width, height), geometry, fit, offset, picture.name)
+    rows, columns = geometry.shape
+    across = area_weights(placement.left, placement.scale, width, columns)
+    down = area_weights(placement.top, placement.scale, height, rows)
+    opaque = down @ picture.alpha @ across.T
+    ink = down @ (picture.alpha * picture.lightness) @ across.T
+    mean = ink + (1.0 - opaque) * level_lightness(background, levels)
+    if thresholds is None:
+        chosen = nearest_levels(mean, levels)
+    else:
+        chosen = threshold_levels(mean, thresholds)
+    inside = (down.sum(axis=1)[:, None] > 0) & (across.sum(axis=1)[None, :] > 0)
+    ranks = np.where(inside, chosen, background).astype(np.int64)
+    return Layer(ranks=ranks, drawn=opaque >= 0.5 - 1e-9)

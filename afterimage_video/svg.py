@@ -1,0 +1,727 @@
+"""SVG drawings to outlines, each with the lightness of its fill or stroke; parsed safely.
+
+fontTools' svgLib supplies the path-data parser (``parse_path``: every path
+command, arcs as cubic curves) that draws onto a pen. It reads neither styles
+nor group transforms nor fill rules, and its ``SVGPath`` parses XML with
+entity expansion left to the XML library; so this module does the rest:
+
+- XML through expat with a DOCTYPE's internal subset refused (no entity can be
+  declared, hence none expanded: no "billion laughs", no external entity),
+  parameter entities and external DTDs never read, nothing fetched; at most
+  ``MAX_BYTES`` bytes, ``MAX_ELEMENTS`` elements nested ``MAX_DEPTH`` deep and
+  ``MAX_POINTS`` outline points, so a hostile file ends in an error, not a hang;
+- the elements path, rect (rounded too), circle, ellipse, line, polyline and
+  polygon, inside g and a; transform lists (matrix, translate, scale, rotate,
+  skewX, skewY) composed down the tree; presentation attributes and ``style``
+  declarations with inheritance: fill, fill-rule, stroke, stroke-width,
+  stroke-linecap, stroke-linejoin, stroke-miterlimit, color/currentColor,
+  display, visibility, and opacities of 0 or 1;
+- strokes outlined by :mod:`stroke` (svgLib draws every path as a fill).
+
+A fill or stroke's lightness (see :mod:`lightness`) later picks its level. An
+element with fill="none" and no stroke draws nothing; a line never fills. What
+would change the picture and cannot be drawn as flat levels is an error naming
+the element: gradients, partial opacity, clip paths, masks, filters, markers,
+text, images, ``use`` and CSS style sheets.
+
+The first shape, if it is a rectangle covering the whole viewBox (the usual
+background of an exported drawing), is the canvas: its lightness gives the
+background level of the whole grid, and it does not count towards the
+drawing's size.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from xml.parsers import expat
+
+from fontTools.misc.transform import Transform
+from fontTools.pens.recordingPen import RecordingPen
+from fontTools.svgLib.path import parse_path
+from PIL import ImageColor
+
+from .errors import ShapeError
+from .lightness import rgb_lightness
+from .raster import (
+    MAX_OUTLINE_POINTS,
+    Outline,
+    PenOp,
+    Point,
+    outline_bounds,
+    point_count,
+    record,
+)
+from .sourcefile import read_limited
+from .stroke import CAPS, StrokeStyle, stroke_outline
+
+SVG_NS = "http://www.w3.org/2000/svg"
+MAX_BYTES = 4 * 1024 * 1024
+MAX_ELEMENTS = 10_000
+MAX_DEPTH = 64
+MAX_POINTS = 400_000
+
+CONTAINERS = frozenset({"g", "a"})
+SHAPES = frozenset({"path", "rect", "circle", "ellipse", "line", "polyline", "polygon"})
+# Never drawn where they stand: definitions, metadata, animation (a still is drawn).
+NOT_DRAWN = frozenset(
+    {
+        "defs",
+        "title",
+        "desc",
+        "metadata",
+        "symbol",
+        "clipPath",
+        "mask",
+        "linearGradient",
+        "radialGradient",
+        "pattern",
+        "marker",
+        "filter",
+        "script",
+        "style",
+        "animate",
+        "animateMotion",
+        "animateTransform",
+        "set",
+        "view",
+        "cursor",
+    }
+)
+INHERITED = (
+    "fill",
+    "fill-rule",
+    "fill-opacity",
+    "stroke",
+    "stroke-width",
+    "stroke-linecap",
+    "stroke-linejoin",
+    "stroke-miterlimit",
+    "stroke-opacity",
+    "color",
+    "visibility",
+)
+REFUSED_PROPERTIES = (
+    "clip-path",
+    "mask",
+    "filter",
+    "marker",
+    "marker-start",
+    "marker-mid",
+    "marker-end",
+)
+PROPERTIES = frozenset((*INHERITED, *REFUSED_PROPERTIES, "display", "opacity"))
+# SVG 2's miter-clip and arcs fall back to miter, as SVG 2 lets a renderer do.
+JOIN_NAMES = {"miter": "miter", "miter-clip": "miter", "arcs": "miter", "round": "round"}
+JOIN_NAMES |= {"bevel": "bevel"}
+UNITS = {"": 1.0, "px": 1.0, "in": 96.0, "cm": 96 / 2.54, "mm": 96 / 25.4, "pt": 4 / 3, "pc": 16.0}
+NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
+NUMBER_RE = re.compile(NUMBER)
+LENGTH_RE = re.compile(rf"\s*({NUMBER})\s*([a-z]*)\s*")
+TRANSFORM_RE = re.compile(r"\s*(matrix|translate|scale|rotate|skewX|skewY)\s*\(([^()]*)\)\s*,?")
+KAPPA = 0.5522847498307936
+
+
+@dataclass(frozen=True)
+class SvgPaint:
+    """One painted outline in the drawing's coordinates (y down) and its lightness in [0, 1]."""
+
+    outline: Outline
+    lightness: float
+
+
+@dataclass(frozen=True)
+class SvgDrawing:
+    """The paints in painting order; `canvas` is the lightness of a background rectangle."""
+
+    name: str
+    paints: tuple[SvgPaint, ...]
+    canvas: float | None = None
+
+
+# ---------------------------------------------------------------- safe XML
+
+
+@dataclass
+class _Node:
+    tag: str
+    svg: bool
+    attrs: dict[str, str]
+    line: int
+    children: list[_Node] = field(default_factory=list)
+    text: list[str] = field(default_factory=list)
+
+
+def _split_name(name: str) -> tuple[str, str]:
+    """expat's 'namespace local' names (separator ' ') to (namespace, local)."""
+    namespace, _, local = name.rpartition(" ")
+    return namespace, local
+
+
+def parse_xml(data: bytes, name: str) -> _Node:
+    """The element tree, built by expat with every entity declaration refused."""
+    parser = expat.ParserCreate(namespace_separator=" ")
+    parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
+    stack: list[_Node] = []
+    roots: list[_Node] = []
+    count = 0
+
+    def refuse(what: str) -> None:
+        message = f"{name} line {parser.CurrentLineNumber}: {what} are refused in SVG files"
+        raise ShapeError(message)
+
+    def start(tag: str, attrs: dict[str, str]) -> None:
+        nonlocal count
+        count += 1
+        if count > MAX_ELEMENTS:
+            message = f"{name}: more than {MAX_ELEMENTS:,} elements; simplify the drawing"
+            raise ShapeError(message)
+        if len(stack) >= MAX_DEPTH:
+            message = (
+                f"{name} line {parser.CurrentLineNumber}: elements nested more than"
+                f" {MAX_DEPTH} deep"
+            )
+            raise ShapeError(message)
+        namespace, local = _split_name(tag)
+        # A file without xmlns (hand-written) is taken as SVG throughout.
+        in_svg = namespace == SVG_NS or (namespace == "" and (not roots or roots[0].svg))
+        if not roots:
+            in_svg = namespace in (SVG_NS, "")
+        own = {key: value for key, value in attrs.items() if " " not in key}
+        node = _Node(local, in_svg, own, parser.CurrentLineNumber)
+        (stack[-1].children if stack else roots).append(node)
+        stack.append(node)
+
+    def end(tag: str) -> None:
+        stack.pop()
+
+    def characters(text: str) -> None:
+        if stack:
+            stack[-1].text.append(text)
+
+    def doctype(
+        doctype_name: str, system_id: str | None, public_id: str | None, internal: bool
+    ) -> None:
+        # An external DTD is named but never read; an internal subset could declare entities.
+        if internal:
+            refuse("DOCTYPE declarations with an internal subset [...] (they declare entities)")
+
+    parser.StartElementHandler = start
+    parser.EndElementHandler = end
+    parser.CharacterDataHandler = characters
+    parser.StartDoctypeDeclHandler = doctype
+    parser.EntityDeclHandler = lambda *args: refuse("entity declarations")
+
+    def external(*args: str | None) -> int:
+        refuse("external entities")
+        return 0
+
+    parser.ExternalEntityRefHandler = external
+    try:
+        parser.Parse(data, True)
+    except expat.ExpatError as error:
+        reason = expat.ErrorString(error.code)
+        where = f"{name} line {error.lineno}, column {error.offset + 1}"
+        message = f"{where}: not well-formed XML: {reason}"
+        raise ShapeError(message) from None
+    if not roots or roots[0].tag != "svg" or not roots[0].svg:
+        found = f"<{roots[0].tag}>" if roots else "nothing"
+        message = f"{name}: not an SVG drawing: the root element is {found}, not <svg>"
+        raise ShapeError(message)
+    return roots[0]
+
+
+# ---------------------------------------------------------------- values
+
+
+def _short(text: str) -> str:
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _numbers(text: str, where: str, what: str) -> list[float]:
+    """Numbers separated by spaces and/or commas (SVG also allows '10-5' for 10, -5)."""
+    if NUMBER_RE.sub(" ", text).strip(" \t\r\n,"):
+        message = f"{where}: {what} {_short(text)!r} is not a list of numbers"
+        raise ShapeError(message)
+    values = [float(token) for token in NUMBER_RE.findall(text)]
+    if not all(math.isfinite(value) for value in values):
+        message = f"{where}: {what} {_short(text)!r} has a number too large"
+        raise ShapeError(message)
+    return values
+
+
+def _length(text: str, where: str, what: str) -> float:
+    """A length in user units: a number, optionally px, in, cm, mm, pt or pc (96 px an inch)."""
+    match = LENGTH_RE.fullmatch(text)
+    if match is None or match.group(2) not in UNITS:
+        message = (
+            f"{where}: {what}={_short(text)!r} is not a length (a number, optionally"
+            " followed by px, mm, cm, in, pt or pc; % and em are not supported)"
+        )
+        raise ShapeError(message)
+    value = float(match.group(1)) * UNITS[match.group(2)]
+    if not math.isfinite(value):
+        message = f"{where}: {what}={_short(text)!r} is too large"
+        raise ShapeError(message)
+    return value
+
+
+def _attribute(node: _Node, key: str, where: str, default: float | None) -> float | None:
+    text = node.attrs.get(key)
+    return default if text is None or text.strip() == "auto" else _length(text, where, key)
+
+
+def _non_negative(node: _Node, key: str, where: str, default: float | None) -> float | None:
+    value = _attribute(node, key, where, default)
+    if value is not None and value < 0:
+        message = f"{where}: {key}={node.attrs[key]!r} must not be negative"
+        raise ShapeError(message)
+    return value
+
+
+def _transform_step(name: str, args: list[float], where: str, text: str) -> Transform:
+    counts = {"matrix": (6,), "translate": (1, 2), "scale": (1, 2), "rotate": (1, 3)}
+    if len(args) not in counts.get(name, (1,)):
+        message = f"{where}: transform {_short(text)!r}: {name} takes {counts.get(name, (1,))}"
+        raise ShapeError(f"{message} numbers, not {len(args)}")
+    if name == "matrix":
+        return Transform(*args)
+    if name == "translate":
+        return Transform(1, 0, 0, 1, args[0], args[1] if len(args) > 1 else 0.0)
+    if name == "scale":
+        return Transform(args[0], 0, 0, args[-1], 0, 0)
+    angle = math.radians(args[0])
+    if name == "rotate":
+        cx, cy = (args[1], args[2]) if len(args) == 3 else (0.0, 0.0)
+        return Transform().translate(cx, cy).rotate(angle).translate(-cx, -cy)
+    if name == "skewX":
+        return Transform(1, 0, math.tan(angle), 1, 0, 0)
+    return Transform(1, math.tan(angle), 0, 1, 0, 0)
+
+
+def parse_transform(text: str, where: str) -> Transform:
+    """An SVG transform list; 'a b' applies b first, then a, as in SVG."""
+    result = Transform()
+    position = 0
+    stripped = text.strip()
+    while position < len(stripped):
+        match = TRANSFORM_RE.match(stripped, position)
+        if match is None:
+            message = (
+                f"{where}: transform {_short(text)!r} is not a list of matrix(), translate(),"
+                " scale(), rotate(), skewX() or skewY()"
+            )
+            raise ShapeError(message)
+        args = _numbers(match.group(2), where, "transform")
+        result = result.transform(_transform_step(match.group(1), args, where, text))
+        position = match.end()
+    if not all(math.isfinite(value) for value in result):
+        message = f"{where}: transform {_short(text)!r} is too large"
+        raise ShapeError(message)
+    return result
+
+
+def _colour_lightness(text: str, where: str, what: str) -> float | None:
+    """A flat colour's lightness, None for none/transparent."""
+    value = text.strip()
+    if value.lower() in ("none", "transparent"):
+        return None
+    if value.lower().startswith("url("):
+        message = (
+            f"{where}: {what} {_short(value)!r} (a gradient or pattern) is not supported;"
+            " a level is a flat colour"
+        )
+        raise ShapeError(message)
+    try:
+        rgb = ImageColor.getrgb(value)
+    except ValueError:
+        message = f"{where}: {what} {_short(value)!r} is not a colour"
+        raise ShapeError(message) from None
+    if len(rgb) == 4 and rgb[3] == 0:
+        return None
+    if len(rgb) == 4 and rgb[3] < 255:
+        message = f"{where}: {what} {value!r} is partly transparent; use a flat colour"
+        raise ShapeError(message)
+    return rgb_lightness(rgb[0], rgb[1], rgb[2])
+
+
+def _opacity(text: str, where: str, what: str) -> float:
+    """0 or 1 (a number or a percentage); anything between cannot be a flat level."""
+    value = text.strip()
+    scale = 100.0 if value.endswith("%") else 1.0
+    number = value.rstrip("%").strip()
+    if not NUMBER_RE.fullmatch(number):
+        message = f"{where}: {what}={_short(value)!r} is not a number"
+        raise ShapeError(message)
+    opacity = min(max(float(number) / scale, 0.0), 1.0)
+    if 0 < opacity < 1:
+        message = (
+            f"{where}: {what}={value} is partial opacity, which has no level; use 0 or 1"
+            " and a lighter or darker colour instead"
+        )
+        raise ShapeError(message)
+    return opacity
+
+
+# ---------------------------------------------------------------- styles
+
+
+@dataclass(frozen=True)
+class _Style:
+    """The inherited properties in force at an element, still as text where levels need them."""
+
+    fill: str = "black"
+    even_odd: bool = False
+    fill_opacity: float = 1.0
+    stroke: str = "none"
+    stroke_width: float = 1.0
+    stroke_linecap: str = "butt"
+    stroke_linejoin: str = "miter"
+    stroke_miterlimit: float = 4.0
+    stroke_opacity: float = 1.0
+    color: str = "black"
+    visible: bool = True
+
+
+def _declarations(node: _Node, where: str) -> dict[str, str]:
+    """Presentation attributes, overridden by the style attribute's declarations (as in CSS)."""
+    declared = {key: value.strip() for key, value in node.attrs.items() if key in PROPERTIES}
+    for declaration in node.attrs.get("style", "").split(";"):
+        key, colon, value = declaration.partition(":")
+        key = key.strip().lower()
+        if not colon or key not in PROPERTIES:
+            continue
+        declared[key] = value.replace("!important", "").strip()
+    return declared
+
+
+def _choice(value: str, allowed: dict[str, str], where: str, what: str) -> str:
+    if value not in allowed:
+        message = f"{where}: {what}={_short(value)!r}; use one of {', '.join(sorted(allowed))}"
+        raise ShapeError(message)
+    return allowed[value]
+
+
+def _cascade(parent: _Style, declared: dict[str, str], where: str) -> _Style:
+    """The element's style: its declarations, the parent's value where it has none or 'inherit'."""
+    given = {k: v for k, v in declared.items() if k in INHERITED and v not in ("", "inherit")}
+    changes: dict[str, object] = {}
+    color = parent.color
+    if "color" in given and given["color"].lower() != "currentcolor":
+        color = given["color"]
+        _colour_lightness(color, where, "color")
+    changes["color"] = color
+    for key in ("fill", "stroke"):
+        if key in given:
+            changes[key] = color if given[key].lower() == "currentcolor" else given[key]
+    if "fill-rule" in given:
+        rules = {"nonzero": "nonzero", "evenodd": "evenodd"}
+        rule = _choice(given["fill-rule"], rules, where, "fill-rule")
+        changes["even_odd"] = rule == "evenodd"
+    for key, name in (("fill-opacity", "fill_opacity"), ("stroke-opacity", "stroke_opacity")):
+        if key in given:
+            changes[name] = _opacity(given[key], where, key)
+    if "stroke-width" in given:
+        width = _length(given["stroke-width"], where, "stroke-width")
+        if width < 0:
+            message = f"{where}: stroke-width={given['stroke-width']!r} must not be negative"
+            raise ShapeError(message)
+        changes["stroke_width"] = width
+    if "stroke-linecap" in given:
+        caps = {cap: cap for cap in CAPS}
+        changes["stroke_linecap"] = _choice(given["stroke-linecap"], caps, where, "stroke-linecap")
+    if "stroke-linejoin" in given:
+        join = _choice(given["stroke-linejoin"], JOIN_NAMES, where, "stroke-linejoin")
+        changes["stroke_linejoin"] = join
+    if "stroke-miterlimit" in given:
+        limit = _numbers(given["stroke-miterlimit"], where, "stroke-miterlimit")
+        if len(limit) != 1 or limit[0] < 1:
+            message = f"{where}: stroke-miterlimit={given['stroke-miterlimit']!r} must be >= 1"
+            raise ShapeError(message)
+        changes["stroke_miterlimit"] = limit[0]
+    if "visibility" in given:
+        shown = {"visible": "visible", "hidden": "hidden", "collapse": "hidden"}
+        changes["visible"] = _choice(given["visibility"], shown, where, "visibility") == "visible"
+    return replace(parent, **changes)  # type: ignore[arg-type]
+
+
+def _check_refused(declared: dict[str, str], where: str) -> None:
+    for key in REFUSED_PROPERTIES:
+        value = declared.get(key, "none")
+        if value not in ("none", "", "inherit"):
+            message = (
+                f"{where}: {key}={_short(value)!r} is not supported (it would change the"
+                " picture); remove it or flatten the drawing"
+            )
+            raise ShapeError(message)
+
+
+def _hidden(declared: dict[str, str], where: str) -> bool:
+    """display:none or opacity 0: the element and everything in it are not drawn."""
+    if declared.get("display", "") == "none":
+        return True
+    return "opacity" in declared and _opacity(declared["opacity"], where, "opacity") == 0
+
+
+# ---------------------------------------------------------------- geometry (user units, y down)
+
+
+def _polygon(points: list[Point], closed: bool) -> list[PenOp]:
+    ops: list[PenOp] = [("moveTo", (points[0],))]
+    ops.extend(("lineTo", (point,)) for point in points[1:])
+    ops.append(("closePath", ()) if closed else ("endPath", ()))
+    return ops
+
+
+def _ellipse(cx: float, cy: float, rx: float, ry: float) -> list[PenOp]:
+    kx, ky = rx * KAPPA, ry * KAPPA
+    return [
+        ("moveTo", ((cx + rx, cy),)),
+        ("curveTo", ((cx + rx, cy + ky), (cx + kx, cy + ry), (cx, cy + ry))),
+        ("curveTo", ((cx - kx, cy + ry), (cx - rx, cy + ky), (cx - rx, cy))),
+        ("curveTo", ((cx - rx, cy - ky), (cx - kx, cy - ry), (cx, cy - ry))),
+        ("curveTo", ((cx + kx, cy - ry), (cx + rx, cy - ky), (cx + rx, cy))),
+        ("closePath", ()),
+    ]
+
+
+def _rect(node: _Node, where: str) -> list[PenOp]:
+    x = _attribute(node, "x", where, 0.0) or 0.0
+    y = _attribute(node, "y", where, 0.0) or 0.0
+    width = _non_negative(node, "width", where, None)
+    height = _non_negative(node, "height", where, None)
+    if not width or not height:
+        return []  # a rectangle of zero (or no) width or height is not drawn
+    rx = _non_negative(node, "rx", where, None)
+    ry = _non_negative(node, "ry", where, None)
+    rx, ry = (rx if rx is not None else ry) or 0.0, (ry if ry is not None else rx) or 0.0
+    rx, ry = min(rx, width / 2), min(ry, height / 2)
+    if rx == 0 or ry == 0:
+        corners = [(x, y), (x + width, y), (x + width, y + height), (x, y + height)]
+        return _polygon(corners, closed=True)
+    kx, ky = rx * KAPPA, ry * KAPPA
+    right, bottom = x + width, y + height
+    return [
+        ("moveTo", ((x + rx, y),)),
+        ("lineTo", ((right - rx, y),)),
+        ("curveTo", ((right - rx + kx, y), (right, y + ry - ky), (right, y + ry))),
+        ("lineTo", ((right, bottom - ry),)),
+        ("curveTo", ((right, bottom - ry + ky), (right - rx + kx, bottom), (right - rx, bottom))),
+        ("lineTo", ((x + rx, bottom),)),
+        ("curveTo", ((x + rx - kx, bottom), (x, bottom - ry + ky), (x, bottom - ry))),
+        ("lineTo", ((x, y + ry),)),
+        ("curveTo", ((x, y + ry - ky), (x + rx - kx, y), (x + rx, y))),
+        ("closePath", ()),
+    ]
+
+
+def _circle_or_ellipse(node: _Node, where: str) -> list[PenOp]:
+    cx = _attribute(node, "cx", where, 0.0) or 0.0
+    cy = _attribute(node, "cy", where, 0.0) or 0.0
+    if node.tag == "circle":
+        rx = ry = _non_negative(node, "r", where, None)
+    else:
+        rx = _non_negative(node, "rx", where, None)
+        ry = _non_negative(node, "ry", where, None)
+        rx, ry = (rx if rx is not None else ry), (ry if ry is not None else rx)
+    if not rx or not ry:
+        return []
+    return _ellipse(cx, cy, rx, ry)
+
+
+def _points(node: _Node, where: str) -> list[PenOp]:
+    values = _numbers(node.attrs.get("points", ""), where, "points")
+    if len(values) % 2:
+        message = f"{where}: points has an odd count of numbers ({len(values)}); give x,y pairs"
+        raise ShapeError(message)
+    if not values:
+        return []
+    points = list(zip(values[::2], values[1::2], strict=True))
+    return _polygon(points, closed=node.tag == "polygon")
+
+
+def _line(node: _Node, where: str) -> list[PenOp]:
+    ends = [_attribute(node, key, where, 0.0) or 0.0 for key in ("x1", "y1", "x2", "y2")]
+    return _polygon([(ends[0], ends[1]), (ends[2], ends[3])], closed=False)
+
+
+def _path(node: _Node, where: str) -> list[PenOp]:
+    data = node.attrs.get("d", "").strip()
+    if not data or data == "none":
+        return []
+    # Every path command's numbers give at least 3/7 as many points (an arc: 7 numbers,
+    # 3 or more points), so more numbers than this can never fit one outline: refuse
+    # them before parsing.
+    if len(NUMBER_RE.findall(data)) > 3 * MAX_OUTLINE_POINTS:
+        message = f"{where}: more than {MAX_OUTLINE_POINTS:,} points in one path; simplify it"
+        raise ShapeError(message)
+    pen = RecordingPen()
+    try:
+        parse_path(data, pen)
+    except (ValueError, IndexError, ZeroDivisionError, OverflowError, TypeError) as error:
+        message = f"{where}: bad path data: {_short(str(error))}"
+        raise ShapeError(message) from None
+    ops = [(op, tuple((float(x), float(y)) for x, y in args)) for op, args in pen.value]
+    if not all(math.isfinite(v) for _, args in ops for point in args for v in point):
+        message = f"{where}: path data has a number too large"
+        raise ShapeError(message)
+    return ops
+
+
+GEOMETRY = {
+    "rect": _rect,
+    "circle": _circle_or_ellipse,
+    "ellipse": _circle_or_ellipse,
+    "line": _line,
+    "polyline": _points,
+    "polygon": _points,
+    "path": _path,
+}
+
+
+# ---------------------------------------------------------------- the tree walk
+
+
+@dataclass
+class _Drawing:
+    """What the walk collects: paints in order, their point count, the canvas if any."""
+
+    name: str
+    viewport: tuple[float, float, float, float] | None
+    paints: list[SvgPaint] = field(default_factory=list)
+    points: int = 0
+    canvas: float | None = None
+
+    def add(self, outline: Outline, lightness: float) -> None:
+        points = point_count(outline.ops)
+        if points > MAX_OUTLINE_POINTS and not outline.union:
+            message = f"{outline.source}: more than {MAX_OUTLINE_POINTS:,} points; simplify it"
+            raise ShapeError(message)
+        self.points += points
+        if self.points > MAX_POINTS:
+            message = f"{self.name}: more than {MAX_POINTS:,} outline points; simplify the drawing"
+            raise ShapeError(message)
+        self.paints.append(SvgPaint(outline, lightness))
+
+    def covers_viewport(self, ops: tuple[PenOp, ...]) -> bool:
+        box = outline_bounds(ops)
+        if self.viewport is None or box is None:
+            return False
+        vx0, vy0, vx1, vy1 = self.viewport
+        slack = 1e-6 * max(vx1 - vx0, vy1 - vy0)
+        return (
+            box[0] <= vx0 + slack
+            and box[1] <= vy0 + slack
+            and box[2] >= vx1 - slack
+            and box[3] >= vy1 - slack
+        )
+
+
+def _viewport(root: _Node, name: str) -> tuple[float, float, float, float] | None:
+    """The user-space rectangle the drawing shows: its viewBox, else 0,0 to width,height."""
+    where = f"{name} line {root.line}: <svg>"
+    if "viewBox" in root.attrs:
+        values = _numbers(root.attrs["viewBox"], where, "viewBox")
+        if len(values) != 4 or values[2] <= 0 or values[3] <= 0:
+            message = f"{where}: viewBox {root.attrs['viewBox']!r} must be 'x y width height'"
+            raise ShapeError(f"{message} with a positive width and height")
+        x, y, width, height = values
+        return x, y, x + width, y + height
+    try:
+        size = (_attribute(root, "width", where, None), _attribute(root, "height", where, None))
+    except ShapeError:
+        return None  # e.g. width="100%": no fixed viewport, so no background rectangle
+    if not size[0] or not size[1]:
+        return None
+    return 0.0, 0.0, size[0], size[1]
+
+
+def _shape(node: _Node, style: _Style, ctm: Transform, where: str, drawing: _Drawing) -> None:
+    if not style.visible:
+        return
+    ops = GEOMETRY[node.tag](node, where)
+    if not ops:
+        return
+    fill = None
+    if node.tag != "line" and style.fill_opacity > 0:
+        fill = _colour_lightness(style.fill, where, "fill")
+    if fill is not None:
+        outline = Outline(record(ops, ctm), where, even_odd=style.even_odd)
+        first = not drawing.paints and drawing.canvas is None
+        if first and node.tag == "rect" and drawing.covers_viewport(outline.ops):
+            drawing.canvas = fill
+        else:
+            drawing.add(outline, fill)
+    stroke = None
+    if style.stroke_width > 0 and style.stroke_opacity > 0:
+        stroke = _colour_lightness(style.stroke, where, "stroke")
+    if stroke is not None:
+        stroke_style = StrokeStyle(
+            style.stroke_width, style.stroke_linecap, style.stroke_linejoin, style.stroke_miterlimit
+        )
+        budget = MAX_POINTS - drawing.points
+        outline_ops = stroke_outline(ops, stroke_style, budget)
+        if outline_ops is None:
+            message = (
+                f"{where}: the drawing needs more than {MAX_POINTS:,} outline points with"
+                " this stroke; simplify the drawing"
+            )
+            raise ShapeError(message)
+        drawing.add(Outline(record(outline_ops, ctm), f"{where} stroke", union=True), stroke)
+
+
+def _walk(node: _Node, style: _Style, ctm: Transform, drawing: _Drawing) -> None:
+    for child in node.children:
+        if not child.svg:
+            continue  # an editor's own elements (Inkscape, Illustrator): not part of the picture
+        where = f"{drawing.name} line {child.line}: <{child.tag}>"
+        if child.tag in NOT_DRAWN:
+            if child.tag == "style" and "".join(child.text).strip():
+                message = (
+                    f"{where}: CSS style sheets are not supported; use presentation attributes"
+                    ' (fill=...) or style="..." on the elements'
+                )
+                raise ShapeError(message)
+            continue
+        if child.tag not in CONTAINERS and child.tag not in SHAPES:
+            supported = ", ".join(sorted(CONTAINERS | SHAPES))
+            message = f"{where} is not supported (convert it to paths); supported: {supported}"
+            raise ShapeError(message)
+        declared = _declarations(child, where)
+        if _hidden(declared, where):
+            continue
+        _check_refused(declared, where)
+        child_style = _cascade(style, declared, where)
+        child_ctm = ctm
+        if "transform" in child.attrs:
+            child_ctm = ctm.transform(parse_transform(child.attrs["transform"], where))
+        if child.tag in CONTAINERS:
+            _walk(child, child_style, child_ctm, drawing)
+        else:
+            _shape(child, child_style, child_ctm, where, drawing)
+
+
+def parse_svg(data: bytes, name: str) -> SvgDrawing:
+    """An SVG document's paints; `name` (the file) is named in every error."""
+    if data[:2] == b"\x1f\x8b":
+        message = f"{name}: a compressed SVG (.svgz) is not supported; decompress it first"
+        raise ShapeError(message)
+    root = parse_xml(data, name)
+    where = f"{name} line {root.line}: <svg>"
+    drawing = _Drawing(name, _viewport(root, name))
+    declared = _declarations(root, where)
+    if _hidden(declared, where):
+        return SvgDrawing(name, ())
+    _check_refused(declared, where)
+    style = _cascade(_Style(), declared, where)
+    ctm = Transform()
+    if "transform" in root.attrs:
+        ctm = parse_transform(root.attrs["transform"], where)
+    _walk(root, style, ctm, drawing)
+    return SvgDrawing(name, tuple(drawing.paints), drawing.canvas)
+
+
+def read_svg(path: Path) -> SvgDrawing:
+    return parse_svg(read_limited(path, MAX_BYTES, "SVG"), str(path))

@@ -1,0 +1,149 @@
+"""Bitmaps: greys quantised to the levels, resampled to the cells by area average."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+from shapes_helpers import SMALL, golden
+
+from afterimage_video import bitmap
+from afterimage_video.bitmap import area_weights
+from afterimage_video.errors import FitError, ShapeError
+from afterimage_video.target import ImageTarget, target_grid, target_layer
+
+
+def _save(folder: Path, pixels: np.ndarray, mode: str, name: str = "drawing.png") -> Path:
+    path = folder / name
+    Image.fromarray(pixels.astype(np.uint8), mode=mode).save(path)
+    return path
+
+
+def _exact_image() -> np.ndarray:
+    """20 x 16 greys; bitmap-exact.txt holds each block's nearest level of three, by hand:
+    0 and 63 (0.247 < 1/4) -> a1; 64, 100, 127 and 191 (0.749 < 3/4) -> a2; 192, 200, 255 -> a3.
+    """
+    pixels = np.zeros((16, 20))
+    pixels[2:6, 2:8] = 100
+    pixels[2:6, 10:16] = 200
+    pixels[2:14, 17] = 63
+    pixels[2:14, 18] = 64
+    pixels[8:12, 2:6] = 191
+    pixels[8:12, 7:11] = 192
+    pixels[10, 12] = 255
+    pixels[12, 13] = 127
+    return pixels
+
+
+def test_one_pixel_a_cell_gives_each_pixel_its_nearest_level(tmp_path: Path) -> None:
+    path = _save(tmp_path, _exact_image(), "L")
+    grid = target_grid(ImageTarget(path, fit=20), SMALL, 3)
+    np.testing.assert_array_equal(grid, golden("bitmap-exact.txt"))
+
+
+@pytest.mark.parametrize("mode", ["RGB", "RGBA", "P", "LA"])
+def test_colour_modes_give_the_same_greys(tmp_path: Path, mode: str) -> None:
+    image = Image.fromarray(_exact_image().astype(np.uint8), mode="L").convert(mode)
+    path = tmp_path / "drawing.png"
+    image.save(path)
+    grid = target_grid(ImageTarget(path, fit=20), SMALL, 3)
+    np.testing.assert_array_equal(grid, golden("bitmap-exact.txt"))
+
+
+def test_sixteen_bit_greys(tmp_path: Path) -> None:
+    pixels = (_exact_image() * 257).astype(np.uint16)
+    path = tmp_path / "deep.png"
+    Image.fromarray(pixels).save(path)
+    grid = target_grid(ImageTarget(path, fit=20), SMALL, 3)
+    np.testing.assert_array_equal(grid, golden("bitmap-exact.txt"))
+
+
+def test_area_average_with_transparency(tmp_path: Path) -> None:
+    # 10 x 8 pixels at fit 15: 1.5 cells a pixel, a 15 x 12 box at column 3, row 2.
+    # Left 5 columns black, right 5 white; the bottom 3 rows transparent. On a white
+    # background (a3 of three), by hand (bitmap-average.txt):
+    # - black pixels cover cells x 3..10.5, white 10.5..18: cell column 10 averages 0.5 -> a2;
+    # - opaque rows cover cells y 2..9.5: cell row 9 is half pixels, half background (1.0),
+    #   so black there averages 0.5 -> a2, and the corner cell (10, 9) 0.75 -> a3 (a tie
+    #   between a2 and a3 goes to the lighter);
+    # - transparent pixels and the cells outside the image take the background, a3.
+    rgba = np.zeros((8, 10, 4))
+    rgba[:, 5:, :3] = 255
+    rgba[:5, :, 3] = 255
+    path = _save(tmp_path, rgba, "RGBA")
+    layer = target_layer(ImageTarget(path, fit=15, background=3), SMALL, 3)
+    np.testing.assert_array_equal(layer.ranks, golden("bitmap-average.txt"))
+    drawn_rows, drawn_columns = np.nonzero(layer.drawn)
+    assert (drawn_rows.min(), drawn_rows.max()) == (2, 9)  # row 9 is half opaque: drawn
+    assert (drawn_columns.min(), drawn_columns.max()) == (3, 17)
+
+
+def test_thresholds_instead_of_the_nearest_level(tmp_path: Path) -> None:
+    greys = np.array([[0, 50, 51, 150, 200, 255] * 3 + [0, 0]] * 16)
+    path = _save(tmp_path, greys, "L")
+    # Thresholds 0.2 and 0.7: 50/255 = 0.196 -> a1, 51/255 = 0.2 -> a2, 150 -> a2, 200 -> a3.
+    grid = target_grid(ImageTarget(path, fit=20, thresholds=(0.2, 0.7)), SMALL, 3)
+    assert grid[5, :6].tolist() == [1, 1, 2, 2, 3, 3]
+
+
+def test_thresholds_must_match_the_levels(tmp_path: Path) -> None:
+    path = _save(tmp_path, _exact_image(), "L")
+    with pytest.raises(ShapeError, match="1 thresholds given, but the rule set's 3 levels need 2"):
+        target_grid(ImageTarget(path, thresholds=(0.5,)), SMALL, 3)
+
+
+def test_area_weights_sum_to_the_covered_length() -> None:
+    weights = area_weights(3, 1.5, 10, 20)
+    np.testing.assert_allclose(weights.sum(axis=1)[3:18], 1.0)
+    assert weights.sum(axis=1)[:3].tolist() == [0, 0, 0]
+    np.testing.assert_allclose(weights.sum(axis=0), 1.5)
+    assert weights[10, 4] == 0.5 and weights[10, 5] == 0.5
+
+
+def test_image_fits_with_a_margin_by_default(tmp_path: Path) -> None:
+    path = _save(tmp_path, np.full((30, 30), 255), "L")
+    layer = target_layer(ImageTarget(path), SMALL, 2)
+    rows, columns = np.nonzero(layer.ranks == 2)
+    assert (rows.min(), rows.max(), columns.min(), columns.max()) == (2, 13, 4, 15)
+
+
+def test_all_one_level_is_refused(tmp_path: Path) -> None:
+    path = _save(tmp_path, np.zeros((8, 8)), "L")
+    with pytest.raises(ShapeError, match="every cell is at level 1"):
+        target_grid(ImageTarget(path), SMALL, 2)
+
+
+def test_too_large_for_the_grid(tmp_path: Path) -> None:
+    path = _save(tmp_path, np.zeros((8, 8)), "L")
+    with pytest.raises(FitError, match="reaches past the grid"):
+        target_grid(ImageTarget(path, fit=18), SMALL, 2)
+
+
+def test_too_many_pixels_are_refused_before_decoding(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(bitmap, "MAX_PIXELS", 100)
+    path = _save(tmp_path, np.zeros((11, 10)), "L")
+    with pytest.raises(ShapeError, match="11 pixels is more than the 100 allowed"):
+        target_grid(ImageTarget(path), SMALL, 2)
+
+
+@pytest.mark.parametrize(
+    ("content", "match"),
+    [(b"not an image", "not an image in one of the formats"), (None, "image file not found")],
+)
+def test_unreadable_images_name_the_file(tmp_path: Path, content: bytes | None, match: str) -> None:
+    path = tmp_path / "broken.png"
+    if content is not None:
+        path.write_bytes(content)
+    with pytest.raises(ShapeError, match=f"broken.png: {match}"):
+        target_grid(ImageTarget(path), SMALL, 2)
+
+
+def test_truncated_png_is_an_error(tmp_path: Path) -> None:
+    path = _save(tmp_path, _exact_image(), "L")
+    path.write_bytes(path.read_bytes()[:60])
+    with pytest.raises(ShapeError, match=r"drawing.png: "):
+        target_grid(ImageTarget(path), SMALL, 2)
