@@ -20,7 +20,7 @@ from .manifest import json_writer, manifest, manifest_path, package_version
 from .pipeline import DEFAULT_BLUR, DEFAULT_SEED, RenderSettings, render
 from .rules import BUILTIN_RULE_SETS, RuleSet, describe_pair, resolve_rule_set, to_grey
 from .stills import still_writers
-from .target import TextTarget
+from .target_options import add_target_options, targets_from_options
 from .text import DEFAULT_LETTER_HEIGHT
 
 PROG = "afterimage-video"
@@ -49,14 +49,8 @@ def build_parser() -> Parser:
 
 
 def _add_render(render_parser: argparse.ArgumentParser) -> None:
+    add_target_options(render_parser)
     add = render_parser.add_argument
-    add(
-        "--text",
-        action="append",
-        default=[],
-        metavar="WORD",
-        help="a word; repeat for more targets",
-    )
     add("--rules", default="f6", metavar="f1..f6|RULES.toml", help="rule set (default f6)")
     add("--seed", type=int, default=DEFAULT_SEED, help="seed of the random pair choice")
     add("--square", type=int, default=25, metavar="M", help="cell size m in px (default 25)")
@@ -75,11 +69,14 @@ def _add_render(render_parser: argparse.ArgumentParser) -> None:
 
 
 def settings_from_args(args: argparse.Namespace) -> RenderSettings:
-    if not args.text:
-        message = "no target given: use --text WORD (repeat it for a multi-trigger sequence)"
+    targets = targets_from_options(args)
+    if not targets:
+        message = (
+            "no target given: use --text WORD, --svg FILE, --image FILE, --grid FILE or"
+            " --pattern SPEC (two or more make a multi-trigger sequence)"
+        )
         raise InputError(message)
     width, height = parse_size(args.size)
-    targets = tuple(TextTarget(word, args.font, args.letter_height) for word in args.text)
     return RenderSettings(
         targets=targets,
         rules=resolve_rule_set(args.rules),

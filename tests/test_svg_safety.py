@@ -1,0 +1,212 @@
+"""Untrusted SVG: no entity expansion, nothing fetched, bounded size; errors name the element."""
+
+from __future__ import annotations
+
+import gzip
+import json
+from pathlib import Path
+
+import pytest
+from shapes_helpers import SMALL, write_svg
+
+from afterimage_video import svg
+from afterimage_video.cli import main
+from afterimage_video.errors import ShapeError
+from afterimage_video.svg import parse_svg
+from afterimage_video.target import SvgTarget, target_grid
+
+SVG_OPEN = '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 20 16">'
+
+BILLION_LAUGHS = (
+    '<?xml version="1.0"?>\n<!DOCTYPE svg [\n <!ENTITY a "lollollollollollollollollollol">\n'
+    + "".join(f' <!ENTITY {chr(98 + k)} "{("&" + chr(97 + k) + ";") * 10}">\n' for k in range(9))
+    + "]>\n"
+    + SVG_OPEN
+    + "<desc>&j;</desc></svg>"
+)
+
+
+def _parse(text: str) -> svg.SvgDrawing:
+    return parse_svg(text.encode("utf-8"), "t.svg")
+
+
+def test_entity_bomb_is_refused_before_any_expansion() -> None:
+    with pytest.raises(ShapeError, match=r"t.svg line 2: DOCTYPE .* internal subset .* refused"):
+        _parse(BILLION_LAUGHS)
+
+
+def test_external_entity_is_refused(tmp_path: Path) -> None:
+    secret = tmp_path / "secret.txt"
+    secret.write_text("white", encoding="utf-8")
+    text = (
+        f'<?xml version="1.0"?><!DOCTYPE svg [<!ENTITY x SYSTEM "{secret.as_uri()}">]>'
+        f'{SVG_OPEN}<rect width="2" height="2" fill="&x;"/></svg>'
+    )
+    with pytest.raises(ShapeError, match="internal subset"):
+        _parse(text)
+
+
+def test_parameter_entity_is_refused(tmp_path: Path) -> None:
+    text = f'<!DOCTYPE svg [<!ENTITY % p SYSTEM "{tmp_path.as_uri()}/x.dtd"> %p;]>{SVG_OPEN}</svg>'
+    with pytest.raises(ShapeError, match="internal subset"):
+        _parse(text)
+
+
+def test_external_dtd_is_never_read(tmp_path: Path) -> None:
+    # Were evil.dtd read, its attribute default would make the rect white and &x; "white".
+    dtd = tmp_path / "evil.dtd"
+    dtd.write_text('<!ENTITY x "white"><!ATTLIST rect fill CDATA "white">', encoding="utf-8")
+    body = '<rect width="2" height="2"/><rect x="4" width="2" height="2" fill="&x;"/>'
+    text = f'<?xml version="1.0"?><!DOCTYPE svg SYSTEM "{dtd.as_uri()}">{SVG_OPEN}{body}</svg>'
+    drawing = _parse(text)
+    assert [paint.lightness for paint in drawing.paints] == [0.0, 0.0]
+
+
+def test_the_usual_public_svg_doctype_is_accepted() -> None:
+    text = (
+        '<?xml version="1.0" standalone="no"?>\n<!DOCTYPE svg PUBLIC "-//W3C//DTD SVG 1.1//EN"'
+        ' "http://www.w3.org/Graphics/SVG/1.1/DTD/svg11.dtd">\n'
+        f'{SVG_OPEN}<rect width="2" height="2" fill="white"/></svg>'
+    )
+    assert [paint.lightness for paint in _parse(text).paints] == [1.0]
+
+
+def test_undefined_entity_is_an_error_with_its_place() -> None:
+    with pytest.raises(
+        ShapeError, match=r"t.svg line 2, column \d+: not well-formed XML: undefined"
+    ):
+        _parse(f"{SVG_OPEN}\n<desc>&nbsp;</desc></svg>")
+
+
+def test_huge_file_is_refused_unread(tmp_path: Path) -> None:
+    path = tmp_path / "huge.svg"
+    with path.open("wb") as handle:
+        handle.write(SVG_OPEN.encode())
+        handle.write(b" " * svg.MAX_BYTES)
+        handle.write(b"</svg>")
+    with pytest.raises(ShapeError, match=r"huge.svg: larger than 4,194,304 bytes"):
+        target_grid(SvgTarget(path), SMALL, 2)
+
+
+def test_too_many_elements_are_refused() -> None:
+    with pytest.raises(ShapeError, match="more than 10,000 elements"):
+        _parse(SVG_OPEN + "<g/>" * svg.MAX_ELEMENTS + "</svg>")
+
+
+def test_deep_nesting_is_refused() -> None:
+    depth = svg.MAX_DEPTH + 1
+    with pytest.raises(ShapeError, match="nested more than 64 deep"):
+        _parse(SVG_OPEN + "<g>" * depth + "</g>" * depth + "</svg>")
+
+
+def test_too_many_outline_points_are_refused(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(svg, "MAX_POINTS", 1000)
+    path_data = "M0 0" + " l1 0 0 1" * 600
+    with pytest.raises(ShapeError, match="more than 1,000 outline points"):
+        _parse(f'{SVG_OPEN}<path d="{path_data}"/></svg>')
+    # A stroke's outline counts too, and is cut short while it is built.
+    with pytest.raises(ShapeError, match=r"<polyline>: .* more than 1,000 outline points"):
+        points = " ".join(f"{k},{k % 2}" for k in range(300))
+        _parse(f'{SVG_OPEN}<polyline points="{points}" stroke="white" fill="none"/></svg>')
+
+
+def test_a_path_too_long_for_one_outline_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(svg, "MAX_OUTLINE_POINTS", 100)
+    # 120 points from 240 numbers: parsed, then refused as one outline.
+    with pytest.raises(ShapeError, match=r"line 1: <path>: more than 100 points; simplify"):
+        _parse(f'{SVG_OPEN}<path d="M0 0{" l1 0" * 119}"/></svg>')
+    # 302 numbers, more than 3 x 100: refused before parsing.
+    with pytest.raises(ShapeError, match=r"<path>: more than 100 points in one path"):
+        _parse(f'{SVG_OPEN}<path d="M0 0{" l1 0" * 150}"/></svg>')
+
+
+def test_compressed_svg_is_refused() -> None:
+    data = gzip.compress(f"{SVG_OPEN}</svg>".encode())
+    with pytest.raises(ShapeError, match=r"\.svgz\) is not supported"):
+        parse_svg(data, "t.svgz")
+
+
+@pytest.mark.parametrize(
+    ("body", "match"),
+    [
+        ('<rect width="2" height="abc"/>', r"line 2: <rect>: height='abc' is not a length"),
+        ('<rect width="-2" height="2"/>', r"line 2: <rect>: width='-2' must not be negative"),
+        ('<circle r="50%"/>', r"<circle>: r='50%' is not a length"),
+        ('<path d="M 0 0 L 5"/>', r"line 2: <path>: bad path data"),
+        ('<path d="L 0 0"/>', r"<path>: bad path data: Path must start with a moveto"),
+        ('<path d="M 0 0 A 1 1 0 2 1 3 3"/>', r"<path>: bad path data"),
+        ('<path d="M 0 0 L 1e999 0"/>', r"<path>: path data has a number too large"),
+        ('<polygon points="1,2 3"/>', r"<polygon>: points has an odd count"),
+        ('<polyline points="1,2 x"/>', r"<polyline>: points '1,2 x' is not a list of numbers"),
+        ('<rect width="2" height="2" fill="url(#g)"/>', r"<rect>: fill 'url\(#g\)' .*gradient"),
+        ('<rect width="2" height="2" fill="bluish"/>', r"<rect>: fill 'bluish' is not a colour"),
+        ('<rect width="2" height="2" opacity="0.5"/>', r"<rect>: opacity=0.5 is partial"),
+        ('<rect width="2" height="2" style="fill-opacity:50%"/>', r"fill-opacity=50% is partial"),
+        ('<rect width="2" height="2" fill="#0008"/>', r"<rect>: fill '#0008' is partly"),
+        ('<g clip-path="url(#c)"><rect width="2" height="2"/></g>', r"<g>: clip-path"),
+        ('<rect width="2" height="2" fill-rule="odd"/>', r"<rect>: fill-rule='odd'; use one"),
+        ('<text x="1" y="1">hi</text>', r"line 2: <text> is not supported \(convert it to paths\)"),
+        ('<use href="#a"/>', r"<use> is not supported"),
+        ('<image href="http://example.com/a.png"/>', r"<image> is not supported"),
+        ("<style>rect { fill: red }</style>", r"line 2: <style>: CSS style sheets"),
+        ('<rect width="2" height="2"', r"line 2, column \d+: not well-formed XML"),
+    ],
+)
+def test_malformed_or_unsupported_input_names_the_element(body: str, match: str) -> None:
+    with pytest.raises(ShapeError, match=match):
+        _parse(f"{SVG_OPEN}\n{body}</svg>")
+
+
+def test_editor_elements_and_metadata_are_ignored() -> None:
+    text = (
+        '<svg xmlns="http://www.w3.org/2000/svg"'
+        ' xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" viewBox="0 0 20 16">'
+        '<inkscape:grid type="xygrid"/><title>t</title><metadata><x/></metadata>'
+        '<defs><linearGradient id="g"/></defs><style>  </style>'
+        '<rect width="2" height="2" inkscape:label="box" fill="white"/></svg>'
+    )
+    assert [paint.lightness for paint in _parse(text).paints] == [1.0]
+
+
+def test_not_an_svg_root_is_refused() -> None:
+    with pytest.raises(ShapeError, match="root element is <html>, not <svg>"):
+        _parse("<html/>")
+
+
+# ---------------------------------------------------------------- from the command line
+
+
+def _render(tmp_path: Path, drawing: Path, capsys: pytest.CaptureFixture[str]) -> tuple[int, str]:
+    argv = ["render", "--svg", str(drawing), "--stills", str(tmp_path / "stills")]
+    code = main([*argv, "-o", str(tmp_path / "out.mp4")])
+    return code, capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "content",
+    [BILLION_LAUGHS, f"{SVG_OPEN}<rect width='1' height='x'/></svg>", "not xml at all"],
+)
+def test_hostile_svg_from_the_cli_is_one_error_line_and_writes_nothing(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], content: str
+) -> None:
+    drawing = tmp_path / "hostile.svg"
+    drawing.write_text(content, encoding="utf-8")
+    manifest = tmp_path / "out.json"
+    manifest.write_text('{"old": true}', encoding="utf-8")
+    with pytest.raises(SystemExit) as exit_info:
+        _render(tmp_path, drawing, capsys)
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1
+    assert err[0].startswith(f"afterimage-video: error: {drawing}")
+    assert "Traceback" not in err[0]
+    assert json.loads(manifest.read_text(encoding="utf-8")) == {"old": True}
+    assert not (tmp_path / "stills").exists()
+
+
+def test_a_good_svg_from_the_cli_renders(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    drawing = write_svg(tmp_path, '<rect width="4" height="4" fill="white"/>')
+    assert _render(tmp_path, drawing, capsys)[0] == 0
+    assert (tmp_path / "stills" / "target-1.png").exists()
