@@ -111,6 +111,7 @@ REFUSED_PROPERTIES = (
     "marker-start",
     "marker-mid",
     "marker-end",
+    "stroke-dasharray",
 )
 PROPERTIES = frozenset((*INHERITED, *REFUSED_PROPERTIES, "display", "opacity"))
 # SVG 2's miter-clip and arcs fall back to miter, as SVG 2 lets a renderer do.
@@ -258,7 +259,8 @@ def _length(text: str, where: str, what: str) -> float:
     if match is None or match.group(2) not in UNITS:
         message = (
             f"{where}: {what}={_short(text)!r} is not a length (a number, optionally"
-            " followed by px, mm, cm, in, pt or pc; % and em are not supported)"
+            " followed by px, mm, cm, in, pt or pc; % only for shape geometry in a drawing"
+            " with a viewBox or a width and height; em is not supported)"
         )
         raise ShapeError(message)
     value = float(match.group(1)) * UNITS[match.group(2)]
@@ -268,13 +270,38 @@ def _length(text: str, where: str, what: str) -> float:
     return value
 
 
-def _attribute(node: _Node, key: str, where: str, default: float | None) -> float | None:
+Viewport = tuple[float, float, float, float]
+HORIZONTAL = frozenset({"x", "width", "cx", "rx", "x1", "x2"})
+VERTICAL = frozenset({"y", "height", "cy", "ry", "y1", "y2"})
+
+
+def _percent_base(key: str, viewport: Viewport) -> float:
+    """What 100% of a geometry attribute is: the viewport's width, height or normalised diagonal."""
+    width, height = viewport[2] - viewport[0], viewport[3] - viewport[1]
+    if key in HORIZONTAL:
+        return width
+    if key in VERTICAL:
+        return height
+    return math.sqrt((width * width + height * height) / 2)
+
+
+def _attribute(
+    node: _Node, key: str, where: str, default: float | None, viewport: Viewport | None = None
+) -> float | None:
     text = node.attrs.get(key)
-    return default if text is None or text.strip() == "auto" else _length(text, where, key)
+    if text is None or text.strip() == "auto":
+        return default
+    stripped = text.strip()
+    if stripped.endswith("%") and viewport is not None and NUMBER_RE.fullmatch(stripped[:-1]):
+        # e.g. the usual background <rect width="100%" height="100%"/>
+        return float(stripped[:-1]) / 100 * _percent_base(key, viewport)
+    return _length(text, where, key)
 
 
-def _non_negative(node: _Node, key: str, where: str, default: float | None) -> float | None:
-    value = _attribute(node, key, where, default)
+def _non_negative(
+    node: _Node, key: str, where: str, default: float | None, viewport: Viewport | None = None
+) -> float | None:
+    value = _attribute(node, key, where, default, viewport)
     if value is not None and value < 0:
         message = f"{where}: {key}={node.attrs[key]!r} must not be negative"
         raise ShapeError(message)
@@ -450,7 +477,8 @@ def _cascade(parent: _Style, declared: dict[str, str], where: str) -> _Style:
 def _check_refused(declared: dict[str, str], where: str) -> None:
     for key in REFUSED_PROPERTIES:
         value = declared.get(key, "none")
-        if value not in ("none", "", "inherit"):
+        solid = key == "stroke-dasharray" and value == "0"
+        if value not in ("none", "", "inherit") and not solid:
             message = (
                 f"{where}: {key}={_short(value)!r} is not supported (it would change the"
                 " picture); remove it or flatten the drawing"
@@ -487,15 +515,15 @@ def _ellipse(cx: float, cy: float, rx: float, ry: float) -> list[PenOp]:
     ]
 
 
-def _rect(node: _Node, where: str) -> list[PenOp]:
-    x = _attribute(node, "x", where, 0.0) or 0.0
-    y = _attribute(node, "y", where, 0.0) or 0.0
-    width = _non_negative(node, "width", where, None)
-    height = _non_negative(node, "height", where, None)
+def _rect(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
+    x = _attribute(node, "x", where, 0.0, viewport) or 0.0
+    y = _attribute(node, "y", where, 0.0, viewport) or 0.0
+    width = _non_negative(node, "width", where, None, viewport)
+    height = _non_negative(node, "height", where, None, viewport)
     if not width or not height:
         return []  # a rectangle of zero (or no) width or height is not drawn
-    rx = _non_negative(node, "rx", where, None)
-    ry = _non_negative(node, "ry", where, None)
+    rx = _non_negative(node, "rx", where, None, viewport)
+    ry = _non_negative(node, "ry", where, None, viewport)
     rx, ry = (rx if rx is not None else ry) or 0.0, (ry if ry is not None else rx) or 0.0
     rx, ry = min(rx, width / 2), min(ry, height / 2)
     if rx == 0 or ry == 0:
@@ -517,21 +545,21 @@ def _rect(node: _Node, where: str) -> list[PenOp]:
     ]
 
 
-def _circle_or_ellipse(node: _Node, where: str) -> list[PenOp]:
-    cx = _attribute(node, "cx", where, 0.0) or 0.0
-    cy = _attribute(node, "cy", where, 0.0) or 0.0
+def _circle_or_ellipse(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
+    cx = _attribute(node, "cx", where, 0.0, viewport) or 0.0
+    cy = _attribute(node, "cy", where, 0.0, viewport) or 0.0
     if node.tag == "circle":
-        rx = ry = _non_negative(node, "r", where, None)
+        rx = ry = _non_negative(node, "r", where, None, viewport)
     else:
-        rx = _non_negative(node, "rx", where, None)
-        ry = _non_negative(node, "ry", where, None)
+        rx = _non_negative(node, "rx", where, None, viewport)
+        ry = _non_negative(node, "ry", where, None, viewport)
         rx, ry = (rx if rx is not None else ry), (ry if ry is not None else rx)
     if not rx or not ry:
         return []
     return _ellipse(cx, cy, rx, ry)
 
 
-def _points(node: _Node, where: str) -> list[PenOp]:
+def _points(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
     values = _numbers(node.attrs.get("points", ""), where, "points")
     if len(values) % 2:
         message = f"{where}: points has an odd count of numbers ({len(values)}); give x,y pairs"
@@ -542,12 +570,12 @@ def _points(node: _Node, where: str) -> list[PenOp]:
     return _polygon(points, closed=node.tag == "polygon")
 
 
-def _line(node: _Node, where: str) -> list[PenOp]:
-    ends = [_attribute(node, key, where, 0.0) or 0.0 for key in ("x1", "y1", "x2", "y2")]
+def _line(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
+    ends = [_attribute(node, key, where, 0.0, viewport) or 0.0 for key in ("x1", "y1", "x2", "y2")]
     return _polygon([(ends[0], ends[1]), (ends[2], ends[3])], closed=False)
 
 
-def _path(node: _Node, where: str) -> list[PenOp]:
+def _path(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
     data = node.attrs.get("d", "").strip()
     if not data or data == "none":
         return []
@@ -589,7 +617,7 @@ class _Drawing:
     """What the walk collects: paints in order, their point count, the canvas if any."""
 
     name: str
-    viewport: tuple[float, float, float, float] | None
+    viewport: Viewport | None
     paints: list[SvgPaint] = field(default_factory=list)
     points: int = 0
     canvas: float | None = None
@@ -619,7 +647,7 @@ class _Drawing:
         )
 
 
-def _viewport(root: _Node, name: str) -> tuple[float, float, float, float] | None:
+def _viewport(root: _Node, name: str) -> Viewport | None:
     """The user-space rectangle the drawing shows: its viewBox, else 0,0 to width,height."""
     where = f"{name} line {root.line}: <svg>"
     if "viewBox" in root.attrs:
@@ -641,7 +669,7 @@ def _viewport(root: _Node, name: str) -> tuple[float, float, float, float] | Non
 def _shape(node: _Node, style: _Style, ctm: Transform, where: str, drawing: _Drawing) -> None:
     if not style.visible:
         return
-    ops = GEOMETRY[node.tag](node, where)
+    ops = GEOMETRY[node.tag](node, where, drawing.viewport)
     if not ops:
         return
     fill = None

@@ -70,6 +70,27 @@ def test_background_rectangle_sets_the_background_and_not_the_size(tmp_path: Pat
     np.testing.assert_array_equal(grid, expected)
 
 
+def test_a_percent_background_rectangle_is_the_canvas(tmp_path: Path) -> None:
+    path = write_svg(
+        tmp_path,
+        '<rect width="100%" height="100%" fill="white"/><rect x="10%" width="4" height="2"/>',
+    )
+    grid = target_grid(SvgTarget(path, fit=8), SMALL, 2)
+    expected = np.full(SMALL.shape, 2)
+    expected[6:10, 6:14] = 1
+    np.testing.assert_array_equal(grid, expected)
+
+
+def test_percent_lengths_need_a_viewport(tmp_path: Path) -> None:
+    path = tmp_path / "free.svg"
+    path.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg"><rect width="50%" height="4"/></svg>',
+        encoding="utf-8",
+    )
+    with pytest.raises(ShapeError, match=r"<rect>: width='50%' is not a length .*viewBox"):
+        target_grid(SvgTarget(path), SMALL, 2)
+
+
 def test_explicit_background_beats_the_background_rectangle(tmp_path: Path) -> None:
     path = write_svg(
         tmp_path,

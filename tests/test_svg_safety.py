@@ -131,7 +131,7 @@ def test_compressed_svg_is_refused() -> None:
     [
         ('<rect width="2" height="abc"/>', r"line 2: <rect>: height='abc' is not a length"),
         ('<rect width="-2" height="2"/>', r"line 2: <rect>: width='-2' must not be negative"),
-        ('<circle r="50%"/>', r"<circle>: r='50%' is not a length"),
+        ('<circle r="2em"/>', r"<circle>: r='2em' is not a length"),
         ('<path d="M 0 0 L 5"/>', r"line 2: <path>: bad path data"),
         ('<path d="L 0 0"/>', r"<path>: bad path data: Path must start with a moveto"),
         ('<path d="M 0 0 A 1 1 0 2 1 3 3"/>', r"<path>: bad path data"),
@@ -144,6 +144,7 @@ def test_compressed_svg_is_refused() -> None:
         ('<rect width="2" height="2" style="fill-opacity:50%"/>', r"fill-opacity=50% is partial"),
         ('<rect width="2" height="2" fill="#0008"/>', r"<rect>: fill '#0008' is partly"),
         ('<g clip-path="url(#c)"><rect width="2" height="2"/></g>', r"<g>: clip-path"),
+        ('<line x2="5" stroke="red" stroke-dasharray="2 1"/>', r"<line>: stroke-dasharray"),
         ('<rect width="2" height="2" fill-rule="odd"/>', r"<rect>: fill-rule='odd'; use one"),
         ('<text x="1" y="1">hi</text>', r"line 2: <text> is not supported \(convert it to paths\)"),
         ('<use href="#a"/>', r"<use> is not supported"),
