@@ -115,8 +115,13 @@ REFUSED_PROPERTIES = (
 )
 PROPERTIES = frozenset((*INHERITED, *REFUSED_PROPERTIES, "display", "opacity"))
 # SVG 2's miter-clip and arcs fall back to miter, as SVG 2 lets a renderer do.
-JOIN_NAMES = {"miter": "miter", "miter-clip": "miter", "arcs": "miter", "round": "round"}
-JOIN_NAMES |= {"bevel": "bevel"}
+JOIN_NAMES = {
+    "miter": "miter",
+    "miter-clip": "miter",
+    "arcs": "miter",
+    "round": "round",
+    "bevel": "bevel",
+}
 UNITS = {"": 1.0, "px": 1.0, "in": 96.0, "cm": 96 / 2.54, "mm": 96 / 25.4, "pt": 4 / 3, "pc": 16.0}
 NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 NUMBER_RE = re.compile(NUMBER)
@@ -168,13 +173,14 @@ def parse_xml(data: bytes, name: str) -> _Node:
     stack: list[_Node] = []
     roots: list[_Node] = []
     count = 0
+    root_namespace: str | None = None
 
     def refuse(what: str) -> None:
         message = f"{name} line {parser.CurrentLineNumber}: {what} are refused in SVG files"
         raise ShapeError(message)
 
     def start(tag: str, attrs: dict[str, str]) -> None:
-        nonlocal count
+        nonlocal count, root_namespace
         count += 1
         if count > MAX_ELEMENTS:
             message = f"{name}: more than {MAX_ELEMENTS:,} elements; simplify the drawing"
@@ -186,10 +192,10 @@ def parse_xml(data: bytes, name: str) -> _Node:
             )
             raise ShapeError(message)
         namespace, local = _split_name(tag)
+        if root_namespace is None:
+            root_namespace = namespace
         # A file without xmlns (hand-written) is taken as SVG throughout.
-        in_svg = namespace == SVG_NS or (namespace == "" and (not roots or roots[0].svg))
-        if not roots:
-            in_svg = namespace in (SVG_NS, "")
+        in_svg = namespace == SVG_NS or namespace == root_namespace == ""
         own = {key: value for key, value in attrs.items() if " " not in key}
         node = _Node(local, in_svg, own, parser.CurrentLineNumber)
         (stack[-1].children if stack else roots).append(node)
@@ -199,7 +205,7 @@ def parse_xml(data: bytes, name: str) -> _Node:
         stack.pop()
 
     def characters(text: str) -> None:
-        if stack:
+        if stack and stack[-1].tag == "style":  # the only element whose text matters
             stack[-1].text.append(text)
 
     def doctype(
@@ -667,6 +673,7 @@ def _viewport(root: _Node, name: str) -> Viewport | None:
 
 
 def _shape(node: _Node, style: _Style, ctm: Transform, where: str, drawing: _Drawing) -> None:
+    """A shape's fill, then its stroke (SVG's painting order), in the drawing's coordinates."""
     if not style.visible:
         return
     ops = GEOMETRY[node.tag](node, where, drawing.viewport)
@@ -752,4 +759,5 @@ def parse_svg(data: bytes, name: str) -> SvgDrawing:
 
 
 def read_svg(path: Path) -> SvgDrawing:
+    """An SVG file's paints; a file over MAX_BYTES is refused before it is read."""
     return parse_svg(read_limited(path, MAX_BYTES, "SVG"), str(path))

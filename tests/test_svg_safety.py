@@ -211,3 +211,13 @@ def test_a_good_svg_from_the_cli_renders(
     drawing = write_svg(tmp_path, '<rect width="4" height="4" fill="white"/>')
     assert _render(tmp_path, drawing, capsys)[0] == 0
     assert (tmp_path / "stills" / "target-1.png").exists()
+
+
+def test_an_unnamespaced_child_of_an_svg_root_is_foreign() -> None:
+    text = f'{SVG_OPEN}<rect xmlns="" width="2" height="2"/><rect width="2" height="2"/></svg>'
+    assert len(_parse(text).paints) == 1
+
+
+def test_a_file_without_xmlns_is_read_as_svg() -> None:
+    drawing = _parse('<svg viewBox="0 0 4 4"><rect width="2" height="2" fill="white"/></svg>')
+    assert [paint.lightness for paint in drawing.paints] == [1.0]
