@@ -7,18 +7,19 @@ Any :class:`AfterimageError` ends the run with exit status 2 and one
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from .atomic import Writer, write_all
 from .errors import AfterimageError, InputError
 from .grid import Geometry, parse_size
-from .manifest import json_writer, manifest, manifest_path, package_version
+from .manifest import json_writer, manifest, manifest_path, package_version, to_json
+from .naive_model import check
 from .pipeline import DEFAULT_BLUR, DEFAULT_SEED, RenderSettings, render
-from .rules import BUILTIN_RULE_SETS, RuleSet, describe_pair, resolve_rule_set, to_grey
+from .rules import BUILTIN_RULE_SETS, resolve_rule_set
+from .rules_report import list_text, report_document, report_text
 from .stills import still_writers
 from .target import TextTarget
 from .text import DEFAULT_LETTER_HEIGHT
@@ -41,11 +42,15 @@ def build_parser() -> Parser:
     _add_render(commands.add_parser("render", help="make the bias and trigger images"))
     rules = commands.add_parser("rules", help="the rule sets and their properties")
     rules_commands = rules.add_subparsers(dest="rules_command", required=True, parser_class=Parser)
+    _add_rules_commands(rules_commands)
+    return parser
+
+
+def _add_rules_commands(rules_commands: Any) -> None:
     show = rules_commands.add_parser("show", help="one rule set's pairs and properties")
     show.add_argument("name", metavar="NAME|FILE", help="f1..f6 or a rule-set .toml file")
     show.add_argument("--json", action="store_true", help="print JSON")
     rules_commands.add_parser("list", help="the built-in rule sets")
-    return parser
 
 
 def _add_render(render_parser: argparse.ArgumentParser) -> None:
@@ -102,30 +107,20 @@ def run_render(args: argparse.Namespace) -> None:
     write_all(outputs)
 
 
-def rule_set_table(rules: RuleSet) -> str:
-    lines = [f"rule set {rules.name}: {len(rules.pairs)} pairs, {rules.levels} levels"]
-    lines.append("  bias  trigger  level   (8-bit greys: bias, trigger)")
-    for pair in rules.pairs:
-        greys = f"({to_grey(pair.bias)}, {to_grey(pair.trigger)})"
-        lines.append(f"  {pair.bias:<5g} {pair.trigger:<8g} a{pair.rank:<6} {greys}")
-    lines.append("  " + "; ".join(describe_pair(pair) for pair in rules.pairs))
-    return "\n".join(lines)
-
-
-def rule_set_document(rules: RuleSet) -> dict[str, object]:
-    return {"name": rules.name, "pairs": rules.as_triples(), "levels": rules.levels}
-
-
 def run_rules(args: argparse.Namespace) -> None:
     if args.rules_command == "list":
-        for rules in BUILTIN_RULE_SETS.values():
-            print(f"{rules.name}  " + "; ".join(describe_pair(pair) for pair in rules.pairs))
+        print(list_text(BUILTIN_RULE_SETS.values()))
         return
     rules = resolve_rule_set(args.name)
     if args.json:
-        print(json.dumps(rule_set_document(rules), indent=2))
+        print(to_json(report_document(rules)))
     else:
-        print(rule_set_table(rules))
+        print(report_text(rules))
+    found = check(rules)
+    if not found.consistent:
+        first = found.contradictions[0].message
+        warning = f"rule set {rules.name!r} contradicts the naive model: {first}"
+        print(f"{PROG}: warning: {warning}", file=sys.stderr)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -175,17 +175,13 @@ def prop3(rules: RuleSet, side: Side) -> Verdict:
         pair, rank = failure
         return Verdict(False, _prop3_failure(rules, side, pair, rank))
     if ambiguous(rules, side).holds:
-        return Verdict(
-            True,
-            f"trivially: every {side} also leads to every other level (the rule set is"
-            f" {side}-ambiguous)",
-        )
+        return Verdict(True, f"trivially, as every {side} leads to every level ({side}-ambiguous)")
     if all(len(sources(rules, side, rank)) == 1 for rank in levels(rules)):
         return Verdict(True, f"trivially: no level comes from two different {_plural(side)}")
     return Verdict(
         True,
-        f"for every pair and every other level, some {side} giving that level is nearer"
-        f" than any other {side} giving the pair's level",
+        f"every pair's {side} is nearer to some {side} of each other level than to any other"
+        f" {side} of its own level",
     )
 
 
@@ -196,10 +192,10 @@ def _prop3_failure(rules: RuleSet, side: Side, pair: Pair, rank: int) -> str:
     rivals = [value for value in sources(rules, side, pair.rank) if value != here]
     rival = min(rivals, key=lambda value: (_distance(here, value), value))
     return (
-        f"pair {describe_pair(pair)}: no {side} giving a{rank} is nearer to {number(here)}"
-        f" than {side} {number(rival)}, which also gives a{pair.rank}"
-        f" (distance {number(float(_distance(here, rival)))}; the nearest giving a{rank}"
-        f" is {number(nearest)}, at {number(float(_distance(here, nearest)))})"
+        f"pair {describe_pair(pair)}: {side} {number(rival)}, also giving a{pair.rank}, is at"
+        f" least as near to {number(here)} ({number(float(_distance(here, rival)))}) as every"
+        f" {side} giving a{rank} (nearest {number(nearest)},"
+        f" at {number(float(_distance(here, nearest)))})"
     )
 
 
@@ -262,6 +258,10 @@ class Properties:
     trigger_prop4: Verdict
     bias_scrambling: Verdict
     trigger_scrambling: Verdict
+
+    def verdicts(self) -> dict[str, Verdict]:
+        """Every yes/no property by field name (the schemes are not verdicts)."""
+        return {key: value for key, value in vars(self).items() if isinstance(value, Verdict)}
 
 
 def properties(rules: RuleSet) -> Properties:

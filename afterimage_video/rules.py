@@ -98,7 +98,10 @@ def _checked_pair(raw: Any, where: str, index: int) -> Pair:
             message = f"{where}: pair {index} {raw!r}: {label} {value!r} is not a number"
             raise RuleSetError(message)
         if not 0 <= value <= 1:
-            message = f"{where}: pair {index} {raw!r}: {label} {value} is outside [0, 1]"
+            message = (
+                f"{where}: pair {index} {raw!r}: {label} {value} is outside [0, 1];"
+                " intensities run from 0 (black) to 1 (white)"
+            )
             raise RuleSetError(message)
     if isinstance(rank, bool) or not isinstance(rank, int) or rank < 1:
         message = f"{where}: pair {index} {raw!r}: level {rank!r} must be a whole number >= 1"
@@ -110,35 +113,50 @@ def check_rule_set(rules: RuleSet, where: str) -> None:
     """The definition of a rule set (Section 2.4): a surjective partial function onto n > 1 levels.
 
     Also refused: a pair listed twice, and two intensities that the display
-    cannot tell apart because they round to the same 8-bit grey.
+    cannot tell apart because they round to the same 8-bit grey. Pairs are
+    named by their place in the list (from 1) and as the paper writes them.
     """
-    seen: dict[tuple[float, float], Pair] = {}
-    for pair in rules.pairs:
+    seen: dict[tuple[float, float], int] = {}
+    for index, pair in enumerate(rules.pairs, 1):
         key = (pair.bias, pair.trigger)
         if key in seen:
-            earlier = seen[key]
+            first = seen[key]
+            earlier = rules.pairs[first - 1]
             if earlier.rank == pair.rank:
-                message = f"{where}: pair {describe_pair(pair)} is listed twice"
+                message = (
+                    f"{where}: pairs {first} and {index} are both {describe_pair(pair)};"
+                    " list each pair once"
+                )
             else:
                 message = (
-                    f"{where}: pairs {describe_pair(earlier)} and {describe_pair(pair)} give"
-                    " one (bias, trigger) two levels; a rule set is a function"
+                    f"{where}: pair {first} {describe_pair(earlier)} and pair {index}"
+                    f" {describe_pair(pair)} give one (bias, trigger) two levels; a rule set is"
+                    " a function, one level per (bias, trigger)"
                 )
             raise RuleSetError(message)
-        seen[key] = pair
+        seen[key] = index
+    _check_levels(rules, where)
+    _check_distinct_greys(rules, where)
+
+
+def _check_levels(rules: RuleSet, where: str) -> None:
     levels = rules.levels
-    missing = sorted(set(range(1, levels + 1)) - {pair.rank for pair in rules.pairs})
-    if missing:
-        names = ", ".join(f"a{rank}" for rank in missing)
+    if levels < 2:
         message = (
-            f"{where}: no pair produces {names}; levels must be numbered 1..{levels}"
-            " with every level produced"
+            f"{where}: every pair gives a1; a rule set needs at least 2 afterimage levels"
+            " (Section 2.4: n > 1)"
         )
         raise RuleSetError(message)
-    if levels < 2:
-        message = f"{where}: a rule set needs at least 2 afterimage levels, this one has 1"
+    missing = sorted(set(range(1, levels + 1)) - {pair.rank for pair in rules.pairs})
+    if missing:
+        top = next(i for i, pair in enumerate(rules.pairs, 1) if pair.rank == levels)
+        names = ", ".join(f"a{rank}" for rank in missing)
+        message = (
+            f"{where}: no pair produces {names}, but pair {top}"
+            f" {describe_pair(rules.pairs[top - 1])} makes the levels a1..a{levels}; a rule"
+            " set must produce every level (Section 2.4: surjective), so number them 1..n"
+        )
         raise RuleSetError(message)
-    _check_distinct_greys(rules, where)
 
 
 def _check_distinct_greys(rules: RuleSet, where: str) -> None:
@@ -146,10 +164,19 @@ def _check_distinct_greys(rules: RuleSet, where: str) -> None:
     for darker, lighter in itertools.pairwise(intensities):
         if to_grey(darker) == to_grey(lighter):
             message = (
-                f"{where}: intensities {darker} and {lighter} both display as grey"
-                f" {to_grey(darker)}; make them differ by at least 1/255"
+                f"{where}: intensities {darker} ({_user(rules, darker)}) and {lighter}"
+                f" ({_user(rules, lighter)}) both display as grey {to_grey(darker)};"
+                " make them differ by at least 1/255"
             )
             raise RuleSetError(message)
+
+
+def _user(rules: RuleSet, value: float) -> str:
+    """The first pair that uses an intensity, for error messages."""
+    index, pair = next(
+        (i, pair) for i, pair in enumerate(rules.pairs, 1) if value in (pair.bias, pair.trigger)
+    )
+    return f"pair {index} {describe_pair(pair)}"
 
 
 def describe_pair(pair: Pair) -> str:
