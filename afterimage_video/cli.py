@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from .atomic import Writer, write_all
+from .diagrams import diagram_writer
 from .errors import AfterimageError, InputError
 from .grid import Geometry, parse_size
 from .manifest import json_writer, manifest, manifest_path, package_version, to_json
@@ -51,6 +52,17 @@ def _add_rules_commands(rules_commands: Any) -> None:
     show.add_argument("name", metavar="NAME|FILE", help="f1..f6 or a rule-set .toml file")
     show.add_argument("--json", action="store_true", help="print JSON")
     rules_commands.add_parser("list", help="the built-in rule sets")
+    diagram = rules_commands.add_parser("diagram", help="draw a rule set like Figures 4-10")
+    diagram.add_argument("name", metavar="NAME|FILE", help="f1..f6 or a rule-set .toml file")
+    diagram.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        action="append",
+        required=True,
+        metavar="OUT.png|OUT.svg",
+        help="diagram file; repeat for both formats",
+    )
 
 
 def _add_render(render_parser: argparse.ArgumentParser) -> None:
@@ -112,6 +124,9 @@ def run_rules(args: argparse.Namespace) -> None:
         print(list_text(BUILTIN_RULE_SETS.values()))
         return
     rules = resolve_rule_set(args.name)
+    if args.rules_command == "diagram":
+        write_all({path: diagram_writer(rules, path) for path in args.output})
+        return
     if args.json:
         print(to_json(report_document(rules)))
     else:
