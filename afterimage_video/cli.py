@@ -21,6 +21,7 @@ from .naive_model import check
 from .pipeline import DEFAULT_BLUR, DEFAULT_SEED, RenderSettings, render
 from .rules import BUILTIN_RULE_SETS, resolve_rule_set
 from .rules_report import list_text, report_document, report_text
+from .sheets import sheet_writer
 from .stills import still_writers
 from .target import TextTarget
 from .text import DEFAULT_LETTER_HEIGHT
@@ -65,6 +66,20 @@ def _add_rules_commands(rules_commands: Any) -> None:
     )
 
 
+def _add_sheet_options(add: Any) -> None:
+    add("--sheet", type=Path, metavar="SHEET.png", help="contact sheet: bias, triggers, targets")
+    add(
+        "--sheet-crop",
+        metavar="WxH",
+        help="crop the sheet's images to their middle WxH px around the crosshair",
+    )
+    add(
+        "--ignore-naive-model",
+        action="store_true",
+        help="render a rule set even if its pairs contradict the naive model (Section 2.3)",
+    )
+
+
 def _add_render(render_parser: argparse.ArgumentParser) -> None:
     add = render_parser.add_argument
     add(
@@ -89,6 +104,7 @@ def _add_render(render_parser: argparse.ArgumentParser) -> None:
     )
     add("--stills", type=Path, metavar="DIR", help="write bias.png, trigger-K.png, target-K.png")
     add("-o", "--output", type=Path, metavar="OUT", help="output file; OUT.json is the manifest")
+    _add_sheet_options(add)
 
 
 def settings_from_args(args: argparse.Namespace) -> RenderSettings:
@@ -103,20 +119,33 @@ def settings_from_args(args: argparse.Namespace) -> RenderSettings:
         seed=args.seed,
         geometry=Geometry(width, height, args.square),
         blur=args.blur,
+        ignore_naive_model=args.ignore_naive_model,
     )
 
 
 def run_render(args: argparse.Namespace) -> None:
-    if args.output is None and args.stills is None:
-        message = "nothing to write: give -o OUT and/or --stills DIR"
+    if args.output is None and args.stills is None and args.sheet is None:
+        message = "nothing to write: give -o OUT, --stills DIR and/or --sheet SHEET.png"
         raise InputError(message)
+    crop = _sheet_crop(args)
     rendered = render(settings_from_args(args))
     outputs: dict[Path, Writer] = {}
+    if args.sheet is not None:
+        outputs[args.sheet] = sheet_writer(rendered, crop)
     if args.stills is not None:
         outputs.update(still_writers(args.stills, rendered.stills()))
     if args.output is not None:
         outputs[manifest_path(args.output)] = json_writer(manifest(rendered))
     write_all(outputs)
+
+
+def _sheet_crop(args: argparse.Namespace) -> tuple[int, int] | None:
+    if args.sheet_crop is None:
+        return None
+    if args.sheet is None:
+        message = "--sheet-crop needs --sheet SHEET.png"
+        raise InputError(message)
+    return parse_size(args.sheet_crop)
 
 
 def run_rules(args: argparse.Namespace) -> None:

@@ -270,6 +270,6 @@ def require_consistent(rules: RuleSet) -> None:
         return
     message = (
         f"rule set {rules.name!r} contradicts the naive model of Section 2.3:"
-        f" {describe_contradictions(found)}"
+        f" {describe_contradictions(found)}; to render it anyway, pass --ignore-naive-model"
     )
     raise RuleSetError(message)

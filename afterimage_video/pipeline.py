@@ -14,6 +14,7 @@ import numpy as np
 from .encode import encode_sequence
 from .grid import Geometry
 from .images import Crosshair, bias_image, check_blur, target_image, trigger_image
+from .naive_model import require_consistent
 from .rules import BUILTIN_RULE_SETS, RuleSet
 from .target import TargetSpec, target_grid
 
@@ -35,6 +36,8 @@ class RenderSettings:
     geometry: Geometry = field(default_factory=Geometry)
     blur: int = DEFAULT_BLUR
     crosshair: Crosshair = field(default_factory=Crosshair)
+    # A rule set whose pairs contradict the naive model of Section 2.3 is refused unless set.
+    ignore_naive_model: bool = False
 
 
 @dataclass(frozen=True)
@@ -61,6 +64,8 @@ def render(settings: RenderSettings) -> Rendered:
     """Targets to the bias image and one blurred trigger image per target."""
     geometry, rules = settings.geometry, settings.rules
     check_blur(settings.blur, geometry.square)
+    if not settings.ignore_naive_model:
+        require_consistent(rules)
     targets = tuple(target_grid(spec, geometry, rules.levels) for spec in settings.targets)
     encoded = encode_sequence(targets, rules, settings.seed)
     return Rendered(

@@ -1,0 +1,148 @@
+"""Contact sheets like the paper's figures: bias, trigger and target side by side.
+
+One row per trigger: the bias image (shown again on every row, as Figure 11
+shows it twice), that trigger image and its target pattern, each labelled.
+Optionally every image is cropped to its middle section around the crosshair,
+as Figures 3 and 11 are. The images are placed pixel for pixel, never scaled,
+so the cells and the blur look exactly as they will on screen.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from PIL import Image, ImageDraw, ImageFont
+
+from .errors import InputError
+from .pipeline import Rendered
+from .stills import png_writer
+
+RGB = np.ndarray[Any, np.dtype[np.uint8]]
+
+BACKGROUND = (255, 255, 255)
+INK = (34, 34, 34)
+MUTED = (110, 110, 110)
+FRAME = (150, 150, 150)
+
+MARGIN = 16
+GAP = 14
+TITLE_HEIGHT = 34
+LABEL_HEIGHT = 24
+ROW_GAP = 18
+FOOTER_HEIGHT = 28
+
+
+@dataclass(frozen=True)
+class SheetContent:
+    """What a sheet shows: one bias image, and one trigger and one target per row."""
+
+    bias: RGB
+    triggers: tuple[RGB, ...]
+    targets: tuple[RGB, ...]
+    levels: int
+    title: str
+
+
+def crop_middle(image: RGB, size: tuple[int, int]) -> RGB:
+    """The width x height section centred on the crosshair's pixel (width // 2, height // 2)."""
+    width, height = size
+    full_height, full_width = image.shape[:2]
+    left = full_width // 2 - width // 2
+    top = full_height // 2 - height // 2
+    return image[top : top + height, left : left + width]
+
+
+def check_crop(size: tuple[int, int], image_size: tuple[int, int]) -> None:
+    width, height = size
+    full_width, full_height = image_size
+    if width < 1 or height < 1 or width > full_width or height > full_height:
+        message = (
+            f"sheet crop {width}x{height} must be at least 1x1 and fit the"
+            f" {full_width}x{full_height} images"
+        )
+        raise InputError(message)
+
+
+def level_legend(levels: int) -> str:
+    """How the target images show the levels: a1 black ... a_|A| white."""
+    if levels == 2:
+        return "targets: a1 shown as black, a2 as white"
+    return f"targets: a1 black to a{levels} white, a_r as grey (r - 1)/{levels - 1}"
+
+
+def contact_sheet(content: SheetContent, crop: tuple[int, int] | None = None) -> RGB:
+    """The sheet as one RGB image."""
+    full_height, full_width = content.bias.shape[:2]
+    if crop is not None:
+        check_crop(crop, (full_width, full_height))
+
+    def section(image: RGB) -> RGB:
+        return image if crop is None else crop_middle(image, crop)
+
+    rows = [
+        (section(content.bias), section(trigger), section(target))
+        for trigger, target in zip(content.triggers, content.targets, strict=True)
+    ]
+    panel_height, panel_width = rows[0][0].shape[:2]
+    width = 2 * MARGIN + 3 * (panel_width + 2) + 2 * GAP
+    row_height = LABEL_HEIGHT + panel_height + 2
+    height = (
+        MARGIN
+        + TITLE_HEIGHT
+        + len(rows) * row_height
+        + (len(rows) - 1) * ROW_GAP
+        + FOOTER_HEIGHT
+        + MARGIN
+    )
+    sheet = Image.new("RGB", (width, height), BACKGROUND)
+    draw = ImageDraw.Draw(sheet)
+    title_font = ImageFont.load_default(size=18)
+    label_font = ImageFont.load_default(size=15)
+    draw.text((MARGIN, MARGIN + TITLE_HEIGHT / 2 - 4), content.title, INK, title_font, "lm")
+    top = MARGIN + TITLE_HEIGHT
+    for k, images in enumerate(rows, 1):
+        labels = (_bias_label(k, len(rows)), f"trigger {k}", f"target {k}")
+        for column, (image, label) in enumerate(zip(images, labels, strict=True)):
+            left = MARGIN + column * (panel_width + 2 + GAP)
+            draw.text((left, top + LABEL_HEIGHT / 2 - 2), label, INK, label_font, "lm")
+            frame = (left, top + LABEL_HEIGHT, left + panel_width + 1, top + row_height - 1)
+            draw.rectangle(frame, outline=FRAME)
+            sheet.paste(Image.fromarray(image, mode="RGB"), (left + 1, top + LABEL_HEIGHT + 1))
+        top += row_height + ROW_GAP
+    footer = level_legend(content.levels)
+    if crop is not None:
+        footer += f"; middle {crop[0]}x{crop[1]} px of the {full_width}x{full_height} images"
+    draw.text((MARGIN, top - ROW_GAP + FOOTER_HEIGHT / 2 + 2), footer, MUTED, label_font, "lm")
+    return np.asarray(sheet, dtype=np.uint8)
+
+
+def _bias_label(row: int, rows: int) -> str:
+    if rows == 1:
+        return "bias"
+    return "bias" if row == 1 else "bias (the same image)"
+
+
+def sheet_content(rendered: Rendered) -> SheetContent:
+    """A render's images, with a title that says how they were made."""
+    settings = rendered.settings
+    title = (
+        f"rule set {settings.rules.name}, seed {settings.seed}, square"
+        f" {settings.geometry.square} px, blur {settings.blur}"
+    )
+    return SheetContent(
+        bias=rendered.bias_image,
+        triggers=rendered.trigger_images,
+        targets=rendered.target_images,
+        levels=settings.rules.levels,
+        title=title,
+    )
+
+
+def sheet_writer(rendered: Rendered, crop: Sequence[int] | None = None) -> Callable[[Path], None]:
+    """A writer for :func:`afterimage_video.atomic.write_all`, the sheet drawn beforehand."""
+    size = None if crop is None else (int(crop[0]), int(crop[1]))
+    return png_writer(contact_sheet(sheet_content(rendered), size))
