@@ -125,7 +125,7 @@ def settings_from_args(args: argparse.Namespace) -> RenderSettings:
 
 def run_render(args: argparse.Namespace) -> None:
     if args.output is None and args.stills is None and args.sheet is None:
-        message = "nothing to write: give -o OUT, --stills DIR and/or --sheet SHEET.png"
+        message = "nothing to write: give -o OUT and/or --stills DIR (or --sheet SHEET.png)"
         raise InputError(message)
     crop = _sheet_crop(args)
     rendered = render(settings_from_args(args))

@@ -124,8 +124,8 @@ def check_rule_set(rules: RuleSet, where: str) -> None:
             earlier = rules.pairs[first - 1]
             if earlier.rank == pair.rank:
                 message = (
-                    f"{where}: pairs {first} and {index} are both {describe_pair(pair)};"
-                    " list each pair once"
+                    f"{where}: pair {index} {describe_pair(pair)} is listed twice (first as"
+                    f" pair {first}); list each pair once"
                 )
             else:
                 message = (
@@ -164,8 +164,8 @@ def _check_distinct_greys(rules: RuleSet, where: str) -> None:
     for darker, lighter in itertools.pairwise(intensities):
         if to_grey(darker) == to_grey(lighter):
             message = (
-                f"{where}: intensities {darker} ({_user(rules, darker)}) and {lighter}"
-                f" ({_user(rules, lighter)}) both display as grey {to_grey(darker)};"
+                f"{where}: intensities {darker} and {lighter} both display as grey"
+                f" {to_grey(darker)} ({_user(rules, darker)}, {_user(rules, lighter)});"
                 " make them differ by at least 1/255"
             )
             raise RuleSetError(message)

@@ -198,7 +198,7 @@ BAD_FILES = [
     ("pairs = [[1, -0.1, 1], [0, 0.25, 2]]\n", ["pair 1", "trigger -0.1", "outside [0, 1]"]),
     (
         "pairs = [[1, 0.25, 1], [0, 0.25, 2], [1, 0.25, 1]]\n",
-        ["pairs 1 and 3", "(1, 0.25) -> a1", "list each pair once"],
+        ["pair 3 (1, 0.25) -> a1 is listed twice (first as pair 1)", "list each pair once"],
     ),
     (
         "pairs = [[1, 0.25, 1], [0, 0.25, 2], [1, 0.25, 2]]\n",
@@ -214,7 +214,7 @@ BAD_FILES = [
     ('pairs = [[1, 0.25, 1], [0, "dark", 2]]\n', ["pair 2", "trigger 'dark' is not a number"]),
     (
         "pairs = [[1, 0.25, 1], [0, 0.251, 2]]\n",
-        ["pair 1 (1, 0.25) -> a1", "pair 2 (0, 0.251) -> a2", "both display as grey 64"],
+        ["0.25 and 0.251 both display as grey 64", "pair 1 (1, 0.25) -> a1", "pair 2 (0, 0.251)"],
     ),
     ("pairs = []\n", ["non-empty list"]),
     ("name = 'x'\n", ["missing key 'pairs'"]),
