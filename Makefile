@@ -20,3 +20,9 @@ test: $(STAMP)
 
 clean:
 	rm -rf $(VENV) build *.egg-info
+
+# The README's gallery (docs/gallery/), drawn by the tool itself; GALLERY_FLAGS passes
+# options to tools/gallery.py, e.g. GALLERY_FLAGS="--font FILE --letter-height 6".
+.PHONY: gallery
+gallery: $(STAMP)
+	$(BIN)/python tools/gallery.py $(GALLERY_FLAGS)

@@ -1,0 +1,64 @@
+"""Draw the README's gallery with the tool itself: for each rule set f1..f6 its diagram
+(PNG and SVG) and a contact sheet of a render, and the multi-trigger sheet of Figure 11.
+
+    python tools/gallery.py [--out docs/gallery] [--font FILE --letter-height N]
+
+Every image comes from the command line the user has (`rules diagram`, `render --sheet`),
+run in-process; a failure stops the script with that command's exit status.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from afterimage_video.cli import main as afterimage_video
+
+RULE_SETS = ("f1", "f2", "f3", "f4", "f5", "f6")
+SEED = 1
+# One word per sheet (Section 3.1: "a single word"), and Figure 11's "hello" and "world".
+WORD = "hello"
+MULTI = ("hello", "world")
+
+
+def run(*argv: str) -> None:
+    print("afterimage-video", " ".join(argv))
+    try:
+        status = afterimage_video(list(argv))
+    except SystemExit as exit_:
+        status = int(exit_.code or 0)
+    if status:
+        sys.exit(status)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--out", type=Path, default=Path("docs/gallery"))
+    parser.add_argument("--font", help="a TTF/OTF instead of the grid font")
+    parser.add_argument("--letter-height", help="capital height in cells")
+    parser.add_argument("--crop", default="600x300", help="middle section of the sheets, WxH")
+    args = parser.parse_args()
+    text_options: list[str] = []
+    if args.font:
+        text_options += ["--font", args.font]
+    if args.letter_height:
+        text_options += ["--letter-height", args.letter_height]
+    out: Path = args.out
+    for name in RULE_SETS:
+        run(
+            "rules", "diagram", name, "-o", str(out / f"{name}.png"), "-o", str(out / f"{name}.svg")
+        )
+        run(
+            "render", "--text", WORD, "--rules", name, "--seed", str(SEED), *text_options,
+            "--sheet", str(out / f"{name}-sheet.png"), "--sheet-crop", args.crop,
+        )  # fmt: skip
+    words = [option for word in MULTI for option in ("--text", word)]
+    run(
+        "render", *words, "--rules", "f6", "--seed", str(SEED), *text_options,
+        "--sheet", str(out / "f6-hello-world-sheet.png"), "--sheet-crop", args.crop,
+    )  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
