@@ -84,11 +84,11 @@ def consistent_rule_sets(draw: st.DrawFn) -> tuple[RuleSet, tuple[float, ...]]:
     every_level = list(range(1, count + 1))
     pairs: list[Pair] = []
     for t in triggers:
-        wanted = (
-            every_level
-            if aim == "trigger"
-            else sorted(draw(st.sets(st.sampled_from(every_level), min_size=1)))
-        )
+        if aim == "trigger":
+            wanted = every_level
+        else:
+            wanted = sorted(draw(st.sets(st.sampled_from(every_level), min_size=1)))
+        chosen: list[Pair] = []
         previous_bias = 2.0
         for rank in wanted:
             a = values[rank - 1]
@@ -100,8 +100,11 @@ def consistent_rule_sets(draw: st.DrawFn) -> tuple[RuleSet, tuple[float, ...]]:
             ]
             if allowed:
                 b = draw(st.sampled_from(allowed))
-                pairs.append(Pair(b, t, rank))
+                chosen.append(Pair(b, t, rank))
                 previous_bias = b
+        # Aiming at trigger ambiguity, a trigger that cannot reach every level is left out.
+        if aim != "trigger" or len(chosen) == count:
+            pairs += chosen
     used = sorted({pair.rank for pair in pairs})
     assume(len(used) >= 2)
     # Levels nobody produces are dropped; the others keep their order and values.
