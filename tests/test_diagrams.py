@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from PIL import Image
 
@@ -101,6 +101,7 @@ def test_one_arrow_chain_per_pair(name: str) -> None:
     assert len({c.colour for c in curves}) == len(rules.pairs)
 
 
+@settings(deadline=None)  # timing varies with machine load; speed is not tested here
 @given(
     st.lists(st.floats(min_value=0, max_value=300), min_size=1, max_size=8).map(sorted),
 )

@@ -239,7 +239,7 @@ def test_require_consistent_refuses_with_the_pairs() -> None:
 # -- the checker is exact --------------------------------------------------------------------
 
 
-@settings(max_examples=300)
+@settings(max_examples=300, deadline=None)
 @given(arbitrary_rule_sets())
 def test_checker_agrees_with_brute_force(rules: RuleSet) -> None:
     found = check(rules)
@@ -258,7 +258,7 @@ def test_checker_agrees_with_brute_force(rules: RuleSet) -> None:
 # -- the theorem ------------------------------------------------------------------------------
 
 
-@settings(max_examples=300)
+@settings(max_examples=300, deadline=None)
 @given(consistent_rule_sets())
 def test_no_rule_set_that_passes_validation_is_fully_ambiguous(
     generated: tuple[RuleSet, tuple[float, ...]],
@@ -273,14 +273,14 @@ def test_no_rule_set_that_passes_validation_is_fully_ambiguous(
     assert not fully_ambiguous(rules)
 
 
-@settings(max_examples=300)
+@settings(max_examples=300, deadline=None)
 @given(arbitrary_rule_sets())
 def test_validated_arbitrary_rule_sets_are_not_fully_ambiguous(rules: RuleSet) -> None:
     if check(rules).consistent:
         assert not fully_ambiguous(rules)
 
 
-@settings(max_examples=200)
+@settings(max_examples=200, deadline=None)
 @given(fully_ambiguous_rule_sets())
 def test_fully_ambiguous_rule_sets_break_prop1_where_the_proof_says(rules: RuleSet) -> None:
     # The proof: take b_max and a t' with f_r(b_max, t') = a_max; a b' with
@@ -305,7 +305,7 @@ def test_generators_reach_the_interesting_cases() -> None:
     """The theorem test means something only if validated sets are often ambiguous on a side."""
     seen = {"bias": 0, "trigger": 0}
 
-    @settings(max_examples=200, database=None, derandomize=True)
+    @settings(max_examples=200, database=None, derandomize=True, deadline=None)
     @given(consistent_rule_sets())
     def count(generated: tuple[RuleSet, tuple[float, ...]]) -> None:
         rules, _ = generated
@@ -315,3 +315,13 @@ def test_generators_reach_the_interesting_cases() -> None:
 
     count()
     assert seen["bias"] >= 20 and seen["trigger"] >= 20, seen
+
+
+def test_f5_levels_lie_closer_together_than_f4s() -> None:
+    # "in rule set f5, a1 and a2 are too near eachother to obtain a good contrast in the
+    # afterimage": its b = t pairs pin a1 = 0.43 and a2 = 0.57, where f4's pin 0.39 and 0.62.
+    f4, f5 = (check(BUILTIN_RULE_SETS[name]).ranges for name in ("f4", "f5"))
+    assert [(r.lower, r.upper) for r in f5] == [(0.43, 0.43), (0.57, 0.57)]
+    assert [(r.lower, r.upper) for r in f4] == [(0.39, 0.39), (0.62, 0.62)]
+    f4_gap, f5_gap = 0.62 - 0.39, 0.57 - 0.43
+    assert f5_gap < f4_gap

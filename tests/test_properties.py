@@ -8,7 +8,7 @@ are generated and the literal formula is evaluated on them.
 from __future__ import annotations
 
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from afterimage_video.properties import (
@@ -72,6 +72,7 @@ def test_f2_mapping_scheme() -> None:
     assert format_scheme(mapping_scheme(F["f2"], "bias")) == "({1, 2}, {1, 2})"
 
 
+@settings(deadline=None)  # timing varies with machine load; speed is not tested here
 @given(
     st.lists(
         st.tuples(st.sampled_from([0.0, 1.0]), st.sampled_from([0.1, 0.3, 0.6, 0.9])),
@@ -239,6 +240,7 @@ def increasing_biases(count: int) -> st.SearchStrategy[list[float]]:
     return st.lists(values, min_size=count, max_size=count, unique=True).map(sorted)
 
 
+@settings(deadline=None)  # timing varies with machine load; speed is not tested here
 @given(increasing_biases(3))
 def test_figure_7_first_scheme_satisfies_prop3_but_not_prop4(biases: list[float]) -> None:
     # "Consider for example the mapping schemes ({1}, {2}, {1}) and ({1}, {2}, {1}, {2}).
@@ -252,6 +254,7 @@ def test_figure_7_first_scheme_satisfies_prop3_but_not_prop4(biases: list[float]
     assert "a2 comes only from bias" in prop4(rules, "bias").reason
 
 
+@settings(deadline=None)  # timing varies with machine load; speed is not tested here
 @given(increasing_biases(4))
 def test_figure_7_second_scheme_satisfies_props_3_and_4(biases: list[float]) -> None:
     # "Middle: a stronger result using mapping scheme ({1}, {2}, {1}, {2})."
@@ -271,6 +274,7 @@ def test_shortcut_on_example_schemes() -> None:
     assert not separated(scheme({1}, {2}, {3}, {2}, {1}))
 
 
+@settings(deadline=None)  # timing varies with machine load; speed is not tested here
 @given(
     st.lists(st.integers(min_value=1, max_value=3), min_size=2, max_size=7),
     st.data(),
@@ -314,3 +318,12 @@ def test_prop3_compares_the_decimals_as_written() -> None:
     rules = RuleSet("tie", (Pair(0.52, 0.2, 1), Pair(0.47, 0.3, 1), Pair(0.57, 0.4, 2)))
     assert abs(0.52 - 0.47) != abs(0.57 - 0.52)
     assert prop3_counterexample(rules, "bias") == (Pair(0.52, 0.2, 1), 2)
+
+
+def test_f5_middle_biases_wider_apart_than_f6_middle_triggers() -> None:
+    # "f5 will probably produce the more effective scrambling: Its middle bias intensities are
+    # relatively wider apart than the middle trigger intensities of f6"
+    f5_middle = F["f5"].bias_intensities[1:3]
+    f6_middle = F["f6"].trigger_intensities[1:3]
+    assert f5_middle == (0.43, 0.57) and f6_middle == (0.48, 0.52)
+    assert f5_middle[1] - f5_middle[0] > f6_middle[1] - f6_middle[0]
