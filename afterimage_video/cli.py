@@ -8,20 +8,34 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+import signal
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn
 
-from .atomic import Writer, write_all
+from .batch import export_presets
 from .errors import AfterimageError, InputError
-from .grid import Geometry, parse_size
-from .manifest import json_writer, manifest, manifest_path, package_version
-from .pipeline import DEFAULT_BLUR, DEFAULT_SEED, RenderSettings, render
+from .export import export
+from .grid import parse_size
+from .manifest import package_version
+from .mp4 import DEFAULT_CRF, PROFILES
+from .pipeline import DEFAULT_BLUR, DEFAULT_SEED, RenderSettings
+from .presets import (
+    SequenceOptions,
+    find_preset,
+    load_preset,
+    overlay,
+    packaged_presets_dir,
+    preset_files,
+    render_settings,
+    video_request,
+)
 from .rules import BUILTIN_RULE_SETS, RuleSet, describe_pair, resolve_rule_set, to_grey
-from .stills import still_writers
 from .target import TextTarget
 from .text import DEFAULT_LETTER_HEIGHT
+from .timeline import ORDERS, parse_seconds, parse_seconds_list
 
 PROG = "afterimage-video"
 
@@ -45,7 +59,49 @@ def build_parser() -> Parser:
     show.add_argument("name", metavar="NAME|FILE", help="f1..f6 or a rule-set .toml file")
     show.add_argument("--json", action="store_true", help="print JSON")
     rules_commands.add_parser("list", help="the built-in rule sets")
+    _add_presets(commands.add_parser("presets", help="the paper's sequences, and exporting them"))
     return parser
+
+
+def _add_presets(presets: argparse.ArgumentParser) -> None:
+    commands = presets.add_subparsers(dest="presets_command", required=True, parser_class=Parser)
+    listing = commands.add_parser("list", help="the presets, one line each")
+    listing.add_argument(
+        "--dir", type=Path, help="a folder of presets (default: the packaged ones)"
+    )
+    exporting = commands.add_parser(
+        "export", help="render presets into a folder (clip + manifest), skipping up-to-date ones"
+    )
+    exporting.add_argument(
+        "presets", nargs="*", metavar="PRESET", help="preset files or names (default: all packaged)"
+    )
+    exporting.add_argument("--out", type=Path, default=Path("videos"), help="folder (videos)")
+    exporting.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="in parallel")
+    exporting.add_argument("--force", action="store_true", help="render even if up to date")
+
+
+def run_presets(args: argparse.Namespace) -> int:
+    if args.presets_command == "list":
+        directory = args.dir or packaged_presets_dir()
+        paths = preset_files(directory)
+        width = max((len(path.stem) for path in paths), default=0)
+        for path in paths:
+            preset = load_preset(path)
+            print(f"{preset.name:<{width}}  {preset.title}")
+        return 0
+    if args.jobs < 1:
+        message = f"--jobs {args.jobs}: give at least 1"
+        raise InputError(message)
+    paths = [find_preset(name) for name in args.presets] or preset_files(packaged_presets_dir())
+    outcomes = export_presets(paths, args.out, args.jobs, args.force, _progress)
+    failed = [outcome for outcome in outcomes if outcome.status == "failed"]
+    for outcome in failed:
+        print(f"{PROG}: error: {outcome.name}: {outcome.detail}", file=sys.stderr)
+    return 2 if failed else 0
+
+
+def _progress(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)
 
 
 def _add_render(render_parser: argparse.ArgumentParser) -> None:
@@ -57,11 +113,11 @@ def _add_render(render_parser: argparse.ArgumentParser) -> None:
         metavar="WORD",
         help="a word; repeat for more targets",
     )
-    add("--rules", default="f6", metavar="f1..f6|RULES.toml", help="rule set (default f6)")
-    add("--seed", type=int, default=DEFAULT_SEED, help="seed of the random pair choice")
-    add("--square", type=int, default=25, metavar="M", help="cell size m in px (default 25)")
-    add("--blur", type=int, default=DEFAULT_BLUR, metavar="N", help="trigger box blur n (13)")
-    add("--size", default="800x600", metavar="WxH", help="image size (default 800x600)")
+    add("--rules", metavar="f1..f6|RULES.toml", help="rule set (default f6)")
+    add("--seed", type=int, help=f"seed of the random pair choice (default {DEFAULT_SEED})")
+    add("--square", type=int, metavar="M", help="cell size m in px (default 25)")
+    add("--blur", type=int, metavar="N", help=f"trigger box blur n (default {DEFAULT_BLUR})")
+    add("--size", metavar="WxH", help="image size (default 800x600)")
     add("--font", type=Path, metavar="FILE", help="a TTF/OTF font instead of the grid font")
     add(
         "--letter-height",
@@ -71,35 +127,102 @@ def _add_render(render_parser: argparse.ArgumentParser) -> None:
         help="capital height in cells (default 10: the grid font's natural size)",
     )
     add("--stills", type=Path, metavar="DIR", help="write bias.png, trigger-K.png, target-K.png")
-    add("-o", "--output", type=Path, metavar="OUT", help="output file; OUT.json is the manifest")
+    add(
+        "-o",
+        "--output",
+        type=Path,
+        metavar="OUT",
+        help="OUT.mp4 or OUT.gif: the video, plus its manifest OUT.json (OUT.json: manifest only)",
+    )
+    _add_video_options(render_parser)
+
+
+def _add_video_options(render_parser: argparse.ArgumentParser) -> None:
+    """Timeline and video options of `render`; given ones override a preset's values."""
+    add = render_parser.add_argument
+    add(
+        "preset",
+        nargs="?",
+        metavar="PRESET.toml",
+        help="a preset file or the name of a packaged preset (presets list); options override it",
+    )
+    add("--fps", type=int, metavar="F", help="frames a second (default 30; 24, 25, 50, 60 ...)")
+    add(
+        "--bias-seconds",
+        metavar="S",
+        help="bias duration (default 20 s; 30 s with several triggers)",
+    )
+    add(
+        "--trigger-seconds",
+        metavar="S[,S...]",
+        help="trigger durations (default 5; with several triggers 1.5,5: first ones, last)",
+    )
+    add(
+        "--order",
+        choices=ORDERS,
+        help="afterimage: bias, then trigger(s) (default); normal: trigger(s) first, the control",
+    )
+    add(
+        "--profile",
+        choices=PROFILES,
+        help=(
+            "MP4 profile. browser (default): H.264 High, yuv420p, plays in browsers and"
+            " QuickTime, greys within 2/255. exact: lossless RGB, pixels equal to the stills;"
+            " for analysis, not for browsers or QuickTime, which cannot play it"
+        ),
+    )
+    add("--crf", type=float, help=f"MP4 quality of the browser profile (default {DEFAULT_CRF:g})")
+    add(
+        "--loop",
+        type=int,
+        metavar="N",
+        help="times to play: GIF 0 = forever (default); MP4: the sequence N times (default 1)",
+    )
+
+
+def options_from_args(args: argparse.Namespace) -> SequenceOptions:
+    """The options given on the command line; None where an option was not given."""
+    targets = tuple(TextTarget(word, args.font, args.letter_height) for word in args.text)
+    return SequenceOptions(
+        targets=targets or None,
+        rules=None if args.rules is None else resolve_rule_set(args.rules),
+        seed=args.seed,
+        size=None if args.size is None else parse_size(args.size),
+        square=args.square,
+        blur=args.blur,
+        fps=args.fps,
+        bias_seconds=None
+        if args.bias_seconds is None
+        else parse_seconds(args.bias_seconds, "--bias-seconds"),
+        trigger_seconds=None
+        if args.trigger_seconds is None
+        else parse_seconds_list(args.trigger_seconds, "--trigger-seconds"),
+        order=args.order,
+        profile=args.profile,
+        crf=args.crf,
+        loop=args.loop,
+    )
 
 
 def settings_from_args(args: argparse.Namespace) -> RenderSettings:
-    if not args.text:
-        message = "no target given: use --text WORD (repeat it for a multi-trigger sequence)"
-        raise InputError(message)
-    width, height = parse_size(args.size)
-    targets = tuple(TextTarget(word, args.font, args.letter_height) for word in args.text)
-    return RenderSettings(
-        targets=targets,
-        rules=resolve_rule_set(args.rules),
-        seed=args.seed,
-        geometry=Geometry(width, height, args.square),
-        blur=args.blur,
-    )
+    return render_settings(combined_options(args))
+
+
+def combined_options(args: argparse.Namespace) -> SequenceOptions:
+    given = options_from_args(args)
+    if args.preset is None:
+        return given
+    return overlay(load_preset(find_preset(args.preset)).options, given)
 
 
 def run_render(args: argparse.Namespace) -> None:
     if args.output is None and args.stills is None:
         message = "nothing to write: give -o OUT and/or --stills DIR"
         raise InputError(message)
-    rendered = render(settings_from_args(args))
-    outputs: dict[Path, Writer] = {}
-    if args.stills is not None:
-        outputs.update(still_writers(args.stills, rendered.stills()))
-    if args.output is not None:
-        outputs[manifest_path(args.output)] = json_writer(manifest(rendered))
-    write_all(outputs)
+    options = combined_options(args)
+    request = video_request(options, args.output, args.stills)
+    for note in export(render_settings(options), request):
+        print(f"{PROG}: note: {note}", file=sys.stderr)
 
 
 def rule_set_table(rules: RuleSet) -> str:
@@ -131,11 +254,19 @@ def run_rules(args: argparse.Namespace) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    # A terminated run unwinds like an interrupted one, so no temporary file stays behind.
+    signal.signal(signal.SIGTERM, _terminate)
     try:
         if args.command == "render":
             run_render(args)
+        elif args.command == "presets":
+            return run_presets(args)
         else:
             run_rules(args)
     except AfterimageError as error:
         parser.exit(2, f"{PROG}: error: {error}\n")
     return 0
+
+
+def _terminate(signum: int, frame: object) -> NoReturn:
+    raise SystemExit(128 + signum)

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from .pipeline import Rendered
+from .timeline import Timeline
 
 
 def package_version() -> str:
@@ -32,6 +33,33 @@ def manifest(rendered: Rendered) -> dict[str, Any]:
         "rules": {"name": settings.rules.name, "pairs": settings.rules.as_triples()},
         "targets": [grid.tolist() for grid in rendered.targets],
     }
+
+
+def timeline_entries(timeline: Timeline) -> dict[str, Any]:
+    """The timeline keys: frame rate, total frames, and where every segment starts."""
+    return {
+        "fps": timeline.fps,
+        "frame_count": timeline.frame_count,
+        "seconds": float(timeline.seconds),
+        "segments": [
+            {
+                "image": segment.image,
+                "first_frame": segment.first_frame,
+                "frame_count": segment.frame_count,
+            }
+            for segment in timeline.segments
+        ],
+    }
+
+
+def sequence_manifest(
+    rendered: Rendered, timeline: Timeline, extra: dict[str, Any] | None = None
+) -> dict[str, Any]:
+    """The manifest of a video: the images' keys, the timeline's, then any extra keys."""
+    document = manifest(rendered)
+    document.update(timeline_entries(timeline))
+    document.update(extra or {})
+    return document
 
 
 def manifest_path(output: Path) -> Path:

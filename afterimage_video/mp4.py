@@ -1,0 +1,333 @@
+"""MP4 (H.264) through the ffmpeg that imageio-ffmpeg ships; cost set by the images, not the time.
+
+A sequence holds a few distinct images shown for many frames. Each distinct
+image is encoded once, as two frames (see :mod:`afterimage_video.h264`); the
+stream then repeats it by copying, with a keyframe at least every
+``keyframe_seconds`` for seeking, and a single ffmpeg process muxes the copies
+into the MP4 without re-encoding. Frames are exact: segment k starts on its
+frame of the timeline, and every frame of a segment decodes to the same picture.
+
+Profiles:
+
+- ``browser`` (default): High profile, yuv420p, limited range, BT.709 matrix,
+  faststart; plays in browsers and QuickTime. Adaptive quantisation is off,
+  so flat cell centres keep their grey (within 2/255 after decoding).
+- ``exact``: lossless RGB (libx264rgb, qp 0, High 4:4:4 Predictive): decoded
+  pixels equal the stills, green hairline included. For analysis and archiving;
+  browsers and QuickTime do not play it.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import tempfile
+from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+from typing import IO, Any
+
+import imageio_ffmpeg
+import numpy as np
+
+from .errors import InputError, OutputError
+from .h264 import StillStream, annex_b, same_parameter_sets, still_stream
+from .timeline import Timeline
+
+RGB = np.ndarray[Any, np.dtype[np.uint8]]
+
+PROFILES = ("browser", "exact")
+PRESETS = (
+    "ultrafast",
+    "superfast",
+    "veryfast",
+    "faster",
+    "fast",
+    "medium",
+    "slow",
+    "slower",
+    "veryslow",
+    "placebo",
+)
+DEFAULT_CRF = 18.0
+# The still is encoded as I + P. A P picture that adds no residual is what makes
+# it repeatable, so P is pushed far below I in quality: ipratio 10 puts the P
+# quantiser 6*log2(10) above the I quantiser instead of x264's usual
+# 6*log2(1.4). The crf handed to x264 is raised by the difference, so the
+# picture on screen (the I frame) has the quality that crf usually means.
+IPRATIO = 10.0
+CRF_SHIFT = 6 * math.log2(IPRATIO / 1.4)
+# Encoder memory per pixel, measured at 3840 x 2160 with one thread (~300 MB);
+# encoders run side by side only while their sum stays under the budget.
+ENCODER_BYTES_PER_PIXEL = 36
+ENCODER_MEMORY_BUDGET = 320 * 2**20
+
+
+@dataclass(frozen=True)
+class Mp4Options:
+    profile: str = "browser"
+    crf: float = DEFAULT_CRF
+    preset: str = "medium"
+    keyframe_seconds: Fraction = Fraction(2)
+
+    def __post_init__(self) -> None:
+        if self.profile not in PROFILES:
+            message = f"MP4 profile {self.profile!r} is not one of {', '.join(PROFILES)}"
+            raise InputError(message)
+        if not 0 <= self.crf <= 51 - CRF_SHIFT:
+            message = f"crf {self.crf:g} is outside 0..{51 - CRF_SHIFT:.0f}"
+            raise InputError(message)
+        if self.preset not in PRESETS:
+            message = f"x264 preset {self.preset!r} is not one of {', '.join(PRESETS)}"
+            raise InputError(message)
+        if self.keyframe_seconds <= 0:
+            message = f"keyframe interval {float(self.keyframe_seconds):g} s must be more than 0"
+            raise InputError(message)
+
+
+def ffmpeg_exe() -> str:
+    return str(imageio_ffmpeg.get_ffmpeg_exe())
+
+
+def check_size(width: int, height: int, options: Mp4Options) -> None:
+    if options.profile == "browser" and (width % 2 or height % 2):
+        message = (
+            f"size {width}x{height}: the browser MP4 profile needs an even width and"
+            " height (its chroma has half the resolution); use an even size or --profile exact"
+        )
+        raise InputError(message)
+
+
+def chunk_lengths(frames: int, longest: int) -> tuple[int, ...]:
+    """Split a segment into as few chunks of at most `longest` frames as possible, evenly."""
+    count = -(-frames // longest)
+    base, extra = divmod(frames, count)
+    return (base + 1,) * extra + (base,) * (count - extra)
+
+
+def keyframe_interval(fps: int, options: Mp4Options) -> int:
+    return max(1, math.floor(options.keyframe_seconds * fps))
+
+
+def _codec_arguments(options: Mp4Options) -> list[str]:
+    common = "bframes=0:repeat-headers=1:aud=1:threads=1:colorprim=bt709:transfer=iec61966-2-1"
+    if options.profile == "exact":
+        # Lossless RGB: no colour conversion, so every pixel survives as it is.
+        return [
+            "-vf",
+            "loop=loop=1:size=1:start=0",
+            "-c:v",
+            "libx264rgb",
+            "-preset",
+            options.preset,
+            "-qp",
+            "0",
+            "-pix_fmt",
+            "rgb24",
+            "-x264-params",
+            common,
+        ]
+    # Greys map to limited-range luma with no chroma, whatever matrix a player
+    # assumes; the sRGB transfer tag says the values mean what the stills' do.
+    convert = (
+        "scale=out_color_matrix=bt709:out_range=tv:flags=accurate_rnd+full_chroma_int,"
+        "format=yuv420p,loop=loop=1:size=1:start=0"
+    )
+    crf = f"{options.crf + CRF_SHIFT:.2f}"
+    params = f"{common}:colormatrix=bt709:aq-mode=0:mbtree=0:rc-lookahead=0:ipratio={IPRATIO:g}"
+    return [
+        "-vf",
+        convert,
+        "-c:v",
+        "libx264",
+        "-preset",
+        options.preset,
+        "-crf",
+        crf,
+        "-profile:v",
+        "high",
+        "-pix_fmt",
+        "yuv420p",
+        "-color_range",
+        "tv",
+        "-x264-params",
+        params,
+    ]
+
+
+def _run(command: Sequence[str], data: Any, what: str) -> bytes:
+    try:
+        result = subprocess.run(list(command), input=data, capture_output=True, check=False)
+    except OSError as error:
+        message = f"cannot run ffmpeg ({command[0]}): {error.strerror}"
+        raise OutputError(message) from None
+    if result.returncode != 0:
+        detail = result.stderr.decode(errors="replace").strip().splitlines()
+        message = f"ffmpeg failed while {what}: {detail[-1] if detail else 'no message'}"
+        raise OutputError(message)
+    output: bytes = result.stdout
+    return output
+
+
+def encode_still(image: RGB, fps: int, options: Mp4Options) -> StillStream:
+    """Two frames of one image through x264, parsed into an IDR and a repeat slice."""
+    height, width = image.shape[:2]
+    command = [
+        ffmpeg_exe(),
+        "-hide_banner",
+        "-loglevel",
+        "error",
+        "-f",
+        "rawvideo",
+        "-pix_fmt",
+        "rgb24",
+        "-s",
+        f"{width}x{height}",
+        "-framerate",
+        str(fps),
+        "-i",
+        "pipe:0",
+        *_codec_arguments(options),
+        "-frames:v",
+        "2",
+        "-f",
+        "h264",
+        "pipe:1",
+    ]
+    stream = still_stream(_run(command, np.ascontiguousarray(image).data, "encoding"))
+    check_repeats(stream)
+    return stream
+
+
+def check_repeats(stream: StillStream) -> None:
+    """Decode the IDR, the encoder's P frame and one rewritten copy: all must be one picture.
+
+    A P frame that leaves its reference unchanged leaves it unchanged however
+    often it is repeated, so three frames settle it.
+    """
+    frames = 3
+    data = annex_b([stream.sps, stream.pps]) + stream.chunk(frames, stream.repeats())
+    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-f", "h264", "-i", "pipe:0"]
+    command += ["-f", "framecrc", "pipe:1"]
+    lines = _run(command, data, "checking the repeated frames").decode().splitlines()
+    hashes = [line.rsplit(",", 1)[-1].strip() for line in lines if not line.startswith("#")]
+    if len(hashes) != frames or len(set(hashes)) != 1:
+        message = (
+            "the encoder's repeat frame is not an exact copy of the image"
+            f" ({len(set(hashes))} distinct pictures in {len(hashes)} frames)"
+        )
+        raise OutputError(message)
+
+
+def encoder_slots(width: int, height: int, images: int) -> int:
+    per_encoder = max(1, width * height * ENCODER_BYTES_PER_PIXEL)
+    by_memory = max(1, ENCODER_MEMORY_BUDGET // per_encoder)
+    return max(1, min(images, os.cpu_count() or 1, by_memory))
+
+
+def encode_stills(
+    images: Mapping[str, RGB], fps: int, options: Mp4Options
+) -> dict[str, StillStream]:
+    names = list(images)
+    first = images[names[0]]
+    slots = encoder_slots(first.shape[1], first.shape[0], len(names))
+    with ThreadPoolExecutor(max_workers=slots) as pool:
+        streams = list(pool.map(lambda name: encode_still(images[name], fps, options), names))
+    if not same_parameter_sets(streams):
+        message = "the encoder gave the images different parameter sets; cannot join them"
+        raise OutputError(message)
+    return dict(zip(names, streams, strict=True))
+
+
+def mux_command(path: Path, fps: int) -> list[str]:
+    # Raw H.264 has no timestamps: frame N gets N/fps, set exactly in the
+    # demuxer's time base, and the MP4 is constant frame rate.
+    timestamps = f"setts=ts=round(N/({fps}*TB)):duration=round(1/({fps}*TB))"
+    return [
+        ffmpeg_exe(),
+        "-hide_banner",
+        "-loglevel",
+        "error",
+        "-y",
+        "-f",
+        "h264",
+        "-framerate",
+        str(fps),
+        "-i",
+        "pipe:0",
+        "-map",
+        "0:v",
+        "-c:v",
+        "copy",
+        "-bsf:v",
+        timestamps,
+        "-fflags",
+        "+bitexact",
+        "-movflags",
+        "+faststart",
+        "-f",
+        "mp4",
+        str(path),
+    ]
+
+
+def _feed(
+    stdin: IO[bytes], streams: Mapping[str, StillStream], timeline: Timeline, longest: int
+) -> None:
+    first = next(iter(streams.values()))
+    stdin.write(annex_b([first.sps, first.pps]))
+    repeats = {name: stream.repeats() for name, stream in streams.items()}
+    chunks: dict[tuple[str, int], bytes] = {}
+    for segment in timeline.segments:
+        for length in chunk_lengths(segment.frame_count, longest):
+            key = (segment.image, length)
+            if key not in chunks:
+                chunks[key] = streams[segment.image].chunk(length, repeats[segment.image])
+            stdin.write(chunks[key])
+
+
+def write_mp4(
+    path: Path, images: Mapping[str, RGB], timeline: Timeline, options: Mp4Options
+) -> None:
+    """Write the sequence to `path` (a temporary name: see atomic.write_all)."""
+    used = {name: images[name] for name in timeline.images}
+    first = next(iter(used.values()))
+    check_size(first.shape[1], first.shape[0], options)
+    streams = encode_stills(used, timeline.fps, options)
+    longest = keyframe_interval(timeline.fps, options)
+    with tempfile.TemporaryFile() as errors:
+        process = subprocess.Popen(
+            mux_command(path, timeline.fps), stdin=subprocess.PIPE, stderr=errors
+        )
+        try:
+            stdin = process.stdin
+            if stdin is None:  # cannot happen with stdin=PIPE; narrows the type
+                raise OutputError("ffmpeg has no input pipe")
+            try:
+                _feed(stdin, streams, timeline, longest)
+            finally:
+                stdin.close()
+            status = process.wait()
+        except BrokenPipeError:
+            status = process.wait()
+        finally:
+            if process.poll() is None:
+                process.kill()
+                process.wait()
+        if status != 0:
+            errors.seek(0)
+            detail = errors.read().decode(errors="replace").strip().splitlines()
+            message = f"{path}: ffmpeg failed while muxing: {detail[-1] if detail else status}"
+            raise OutputError(message)
+
+
+def mp4_writer(
+    images: Mapping[str, RGB], timeline: Timeline, options: Mp4Options
+) -> Callable[[Path], None]:
+    def write(path: Path) -> None:
+        write_mp4(path, images, timeline, options)
+
+    return write
