@@ -18,5 +18,10 @@ test: $(STAMP)
 	$(BIN)/mypy afterimage_video
 	$(BIN)/pytest -q
 
+# Every preset in presets/ into videos/ (clip + manifest), two at a time; presets whose
+# output is up to date with their content (and the code) are skipped.
+videos: $(STAMP)
+	$(BIN)/afterimage-video presets export --jobs 2 --out videos
+
 clean:
 	rm -rf $(VENV) build *.egg-info

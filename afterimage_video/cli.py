@@ -29,6 +29,7 @@ from .presets import (
     overlay,
     packaged_presets_dir,
     preset_files,
+    preset_title,
     render_settings,
     video_request,
 )
@@ -86,8 +87,7 @@ def run_presets(args: argparse.Namespace) -> int:
         paths = preset_files(directory)
         width = max((len(path.stem) for path in paths), default=0)
         for path in paths:
-            preset = load_preset(path)
-            print(f"{preset.name:<{width}}  {preset.title}")
+            print(f"{path.stem:<{width}}  {preset_title(path)}")
         return 0
     if args.jobs < 1:
         message = f"--jobs {args.jobs}: give at least 1"

@@ -5,6 +5,9 @@ exactly the colours the image holds (its greys, the crosshair's black and
 green), so nothing is quantised or dithered and decoded pixels equal the
 stills. GIF stores frame delays in 10 ms steps; a segment whose duration is not
 a whole number of them is rounded to the nearest step and a note says so.
+Two segments in a row that show the very same picture (two targets that
+happen to give one trigger image) become one frame of their summed duration,
+as Pillow stores them; the manifest still lists both segments.
 """
 
 from __future__ import annotations

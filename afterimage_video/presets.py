@@ -69,6 +69,10 @@ def overlay(base: SequenceOptions, top: SequenceOptions) -> SequenceOptions:
     return SequenceOptions(**chosen)
 
 
+def _default(value: int | None, default: int) -> int:
+    return default if value is None else value
+
+
 def render_settings(options: SequenceOptions) -> RenderSettings:
     if not options.targets:
         message = "no target given: use --text WORD (repeat it for a multi-trigger sequence)"
@@ -78,7 +82,7 @@ def render_settings(options: SequenceOptions) -> RenderSettings:
         targets=options.targets,
         rules=options.rules or BUILTIN_RULE_SETS["f6"],
         seed=DEFAULT_SEED if options.seed is None else options.seed,
-        geometry=Geometry(width, height, options.square or DEFAULT_SQUARE),
+        geometry=Geometry(width, height, _default(options.square, DEFAULT_SQUARE)),
         blur=DEFAULT_BLUR if options.blur is None else options.blur,
     )
 
@@ -87,7 +91,7 @@ def video_request(
     options: SequenceOptions, output: Path | None, stills: Path | None
 ) -> VideoRequest:
     timing = Timing(
-        fps=options.fps or DEFAULT_FPS,
+        fps=_default(options.fps, DEFAULT_FPS),
         bias_seconds=options.bias_seconds,
         trigger_seconds=options.trigger_seconds,
         order=options.order or "afterimage",
@@ -209,15 +213,21 @@ def read_document(path: Path) -> dict[str, Any]:
         raise InputError(message) from None
 
 
+def preset_title(path: Path) -> str:
+    """The preset's one-line title, read without building its targets."""
+    title = read_document(path).get("title")
+    if not isinstance(title, str) or not title.strip():
+        raise _fail(path, "title", "give a one-line title (a string)")
+    return " ".join(title.split())
+
+
 def load_preset(path: Path) -> Preset:
     document = read_document(path)
     unknown = sorted(set(document) - _KEYS)
     if unknown:
         known = ", ".join(sorted(_KEYS))
         raise _fail(path, unknown[0], f"unknown key; a preset has {known}")
-    title = document.get("title")
-    if not isinstance(title, str) or not title.strip():
-        raise _fail(path, "title", "give a one-line title (a string)")
+    title = preset_title(path)
     rules, rules_file = _rules(document.get("rules"), path)
     bias = document.get("bias_seconds")
     options = SequenceOptions(
@@ -236,12 +246,12 @@ def load_preset(path: Path) -> Preset:
         crf=_crf(document.get("crf"), path),
         loop=_int(document, "loop", path),
     )
-    return Preset(path.stem, path, " ".join(title.split()), options, rules_file, document)
+    return Preset(path.stem, path, title, options, rules_file, document)
 
 
 def packaged_presets_dir() -> Path:
     """The presets shipped with the package (the repository's presets/ folder)."""
-    return Path(str(resources.files("afterimage_video.presets")))
+    return Path(str(resources.files("afterimage_video.shipped_presets")))
 
 
 def preset_files(directory: Path) -> list[Path]:

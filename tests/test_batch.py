@@ -1,0 +1,100 @@
+"""Batch export: every preset rendered once, in parallel, up-to-date work skipped by content."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+from videotools import decode
+
+from afterimage_video.batch import export_presets
+from afterimage_video.cli import main
+
+
+def preset_text(font: str, word: str, seed: int, extra: str = "") -> str:
+    return (
+        f'title = "{word}"\n'
+        f'targets = [{{ text = "{word}", font = "{font}", letter_height = 5 }}]\n'
+        f'rules = "rules/two.toml"\nseed = {seed}\nsize = "160x120"\nsquare = 10\nblur = 3\n'
+        "fps = 10\nbias_seconds = 1\ntrigger_seconds = 0.5\n" + extra
+    )
+
+
+@pytest.fixture
+def folder(tmp_path: Path, block_font: Path) -> Path:
+    presets = tmp_path / "presets"
+    (presets / "rules").mkdir(parents=True)
+    (presets / block_font.name).write_bytes(block_font.read_bytes())
+    (presets / "rules" / "two.toml").write_text("pairs = [[1, 0.25, 1], [0, 0.25, 2]]\n")
+    (presets / "one.toml").write_text(preset_text(block_font.name, "hi", 1))
+    (presets / "two.toml").write_text(preset_text(block_font.name, "ok", 2, 'format = "gif"\n'))
+    return presets
+
+
+def run(folder: Path, out: Path, jobs: int = 1) -> dict[str, str]:
+    lines: list[str] = []
+    outcomes = export_presets(sorted(folder.glob("*.toml")), out, jobs, False, lines.append)
+    assert len(lines) == 1 + len(outcomes)
+    assert lines[-1].startswith("[2/2]")
+    return {outcome.name: outcome.status for outcome in outcomes}
+
+
+def test_every_preset_is_exported_with_its_manifest(folder: Path, tmp_path: Path) -> None:
+    out = tmp_path / "videos"
+    assert run(folder, out, jobs=2) == {"one": "written", "two": "written"}
+    assert sorted(p.name for p in out.iterdir()) == ["one.json", "one.mp4", "two.gif", "two.json"]
+    _, frames = decode(out / "one.mp4")
+    assert len(frames) == 15
+    manifest = json.loads((out / "one.json").read_text())
+    assert manifest["preset"]["name"] == "one" and len(manifest["preset"]["hash"]) == 64
+
+
+def test_a_second_run_skips_what_is_up_to_date_even_if_files_were_touched(
+    folder: Path, tmp_path: Path
+) -> None:
+    out = tmp_path / "videos"
+    run(folder, out)
+    before = {p.name: p.stat().st_mtime_ns for p in out.iterdir()}
+    for path in folder.rglob("*"):
+        if path.is_file():
+            os.utime(path, None)  # newer mtimes, same content
+    assert run(folder, out) == {"one": "up to date", "two": "up to date"}
+    assert {p.name: p.stat().st_mtime_ns for p in out.iterdir()} == before
+
+
+def test_a_changed_preset_is_rendered_again_and_only_it(folder: Path, tmp_path: Path) -> None:
+    out = tmp_path / "videos"
+    run(folder, out)
+    one = folder / "one.toml"
+    one.write_text(one.read_text().replace("seed = 1", "seed = 7"))
+    assert run(folder, out) == {"one": "written", "two": "up to date"}
+    assert json.loads((out / "one.json").read_text())["seed"] == 7
+
+
+def test_a_changed_rule_set_file_renders_its_presets_again(folder: Path, tmp_path: Path) -> None:
+    out = tmp_path / "videos"
+    run(folder, out)
+    (folder / "rules" / "two.toml").write_text("pairs = [[1, 0.3, 1], [0, 0.3, 2]]\n")
+    assert run(folder, out) == {"one": "written", "two": "written"}
+
+
+def test_a_missing_video_is_rendered_again(folder: Path, tmp_path: Path) -> None:
+    out = tmp_path / "videos"
+    run(folder, out)
+    (out / "two.gif").unlink()
+    assert run(folder, out) == {"one": "up to date", "two": "written"}
+
+
+def test_a_failing_preset_is_reported_and_the_others_still_exported(
+    folder: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (folder / "bad.toml").write_text('title = "bad"\ntargets = [{ text = "hi" }]\nfps = 0\n')
+    out = tmp_path / "videos"
+    names = [str(p) for p in sorted(folder.glob("*.toml"))]
+    assert main(["presets", "export", *names, "--out", str(out), "--jobs", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "afterimage-video: error: bad:" in err and "frame rate" in err
+    assert (out / "one.mp4").is_file() and (out / "two.gif").is_file()
+    assert not (out / "bad.mp4").exists()

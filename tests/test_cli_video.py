@@ -1,0 +1,171 @@
+"""The render command's video options end to end: realistic output, notes, errors, atomic writes."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import imageio_ffmpeg
+import numpy as np
+import pytest
+from PIL import Image
+from videotools import away_from_crosshair, cell_centres, decode
+
+from afterimage_video.cli import main
+from afterimage_video.grid import Geometry
+
+
+def text_args(font: Path, *words: str) -> list[str]:
+    args = []
+    for word in words:
+        args += ["--text", word]
+    return [*args, "--font", str(font), "--letter-height", "5"]
+
+
+SMALL = ["--size", "160x120", "--square", "10", "--blur", "5", "--fps", "10"]
+SHORT = ["--bias-seconds", "1", "--trigger-seconds", "0.5"]
+
+
+def test_the_standard_800x600_sequence_switches_on_frame_600_and_keeps_its_greys(
+    tmp_path: Path, block_font: Path
+) -> None:
+    out = tmp_path / "hello.mp4"
+    stills = tmp_path / "stills"
+    args = ["render", *text_args(block_font, "hello"), "--stills", str(stills), "-o", str(out)]
+    assert main(args) == 0
+    meta, frames = decode(out)
+    assert meta["size"] == (800, 600) and meta["fps"] == 30
+    assert len(frames) == 750
+    bias = np.asarray(Image.open(stills / "bias.png"))
+    trigger = np.asarray(Image.open(stills / "trigger-1.png"))
+    geometry = Geometry()
+    rows, columns = away_from_crosshair(geometry, *cell_centres(geometry))
+    for index in (0, 299, 599, 600, 749):
+        still = bias if index < 600 else trigger
+        got = frames[index][np.ix_(rows, columns)].astype(int)
+        assert np.abs(got - still[np.ix_(rows, columns)]).max() <= 2, index
+    manifest = json.loads(out.with_suffix(".json").read_text())
+    assert manifest["segments"] == [
+        {"image": "bias", "first_frame": 0, "frame_count": 600},
+        {"image": "trigger-1", "first_frame": 600, "frame_count": 150},
+    ]
+    expected_keys = {"fps", "frame_count", "size", "square", "blur", "seed", "rules"}
+    assert expected_keys | {"segments", "targets", "version"} <= set(manifest)
+
+
+def test_a_gif_with_a_multi_trigger_normal_order_and_its_rounding_note(
+    tmp_path: Path, block_font: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "hw.gif"
+    args = ["render", *text_args(block_font, "hi", "okay"), *SMALL, "--order", "normal"]
+    args += ["--fps", "30", "--trigger-seconds", "1.555,1", "--bias-seconds", "2", "-o", str(out)]
+    assert main(args) == 0
+    manifest = json.loads(out.with_suffix(".json").read_text())
+    assert [s["image"] for s in manifest["segments"]] == ["trigger-1", "trigger-2", "bias"]
+    assert manifest["loop"] == 0 and manifest["format"] == "gif"
+    err = capsys.readouterr().err
+    # 1.555 s at 30 fps is 46.65 frames: rounded to 47 (1566.67 ms), then to 1570 ms.
+    assert "46.65 frames" in err and "1570 ms" in err
+    assert Image.open(out).n_frames == 3
+
+
+def test_loop_repeats_an_mp4_sequence(tmp_path: Path, block_font: Path) -> None:
+    out = tmp_path / "loop.mp4"
+    assert (
+        main(
+            ["render", *text_args(block_font, "hi"), *SMALL, *SHORT, "--loop", "3", "-o", str(out)]
+        )
+        == 0
+    )
+    manifest = json.loads(out.with_suffix(".json").read_text())
+    assert manifest["plays"] == 3 and manifest["frame_count"] == 45
+    assert [s["first_frame"] for s in manifest["segments"]] == [0, 10, 15, 25, 30, 40]
+    assert len(decode(out)[1]) == 45
+
+
+@pytest.mark.parametrize(
+    ("extra", "complaint"),
+    [
+        (["--fps", "0"], "frame rate 0"),
+        (["--trigger-seconds", "1,x"], "--trigger-seconds 'x'"),
+        (["--bias-seconds", "0"], "--bias-seconds '0'"),
+        (["--loop", "0"], "cannot loop forever"),
+        (["--size", "161x120"], "even width and height"),
+        (["--crf", "99"], "crf 99"),
+    ],
+)
+def test_bad_video_options_exit_2_and_leave_existing_outputs_alone(
+    tmp_path: Path,
+    block_font: Path,
+    capsys: pytest.CaptureFixture[str],
+    extra: list[str],
+    complaint: str,
+) -> None:
+    out = tmp_path / "out.mp4"
+    out.write_bytes(b"earlier good output")
+    out.with_suffix(".json").write_text("{}")
+    with pytest.raises(SystemExit) as caught:
+        main(["render", *text_args(block_font, "hi"), *SMALL, *SHORT, *extra, "-o", str(out)])
+    assert caught.value.code == 2
+    last = capsys.readouterr().err.strip().splitlines()[-1]
+    assert last.startswith("afterimage-video: error: ") and complaint in last
+    assert out.read_bytes() == b"earlier good output"
+    assert out.with_suffix(".json").read_text() == "{}"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out.json", "out.mp4"]
+
+
+def test_an_unknown_output_type_is_refused(
+    tmp_path: Path, block_font: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit):
+        main(["render", *text_args(block_font, "hi"), *SMALL, "-o", str(tmp_path / "x.avi")])
+    assert "unknown output type '.avi'" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_missing_preset_is_named(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit):
+        main(["render", str(tmp_path / "nope.toml"), "-o", str(tmp_path / "x.mp4")])
+    assert "nope.toml: no such preset" in capsys.readouterr().err
+
+
+def fake_ffmpeg(folder: Path) -> Path:
+    """An ffmpeg that encodes for real but, when muxing, writes half a file and hangs."""
+    real = imageio_ffmpeg.get_ffmpeg_exe()
+    script = folder / "ffmpeg"
+    script.write_text(
+        "#!/bin/sh\n"
+        "for last; do :; done\n"
+        'case " $* " in *" -movflags "*) printf partial > "$last"; exec sleep 60;; esac\n'
+        f'exec "{real}" "$@"\n'
+    )
+    script.chmod(0o755)
+    return script
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_an_interrupted_render_leaves_no_partial_file_and_the_old_output(
+    tmp_path: Path, block_font: Path, signum: int
+) -> None:
+    out_dir = tmp_path / "out"
+    out_dir.mkdir()
+    out = out_dir / "clip.mp4"
+    out.write_bytes(b"earlier good output")
+    env = {**os.environ, "IMAGEIO_FFMPEG_EXE": str(fake_ffmpeg(tmp_path))}
+    command = [sys.executable, "-m", "afterimage_video", "render"]
+    command += [*text_args(block_font, "hi"), *SMALL, *SHORT, "-o", str(out)]
+    process = subprocess.Popen(command, env=env, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 30
+    while not any(".partial" in p.name for p in out_dir.iterdir()):
+        assert process.poll() is None, process.stderr.read() if process.stderr else ""
+        assert time.monotonic() < deadline
+        time.sleep(0.02)
+    process.send_signal(signum)
+    assert process.wait(timeout=30) != 0
+    assert sorted(p.name for p in out_dir.iterdir()) == ["clip.mp4"]
+    assert out.read_bytes() == b"earlier good output"
