@@ -75,23 +75,23 @@ def box_blur(grey: Grey, n: int) -> Grey:
     if n == 1:
         return grey.copy()
     before, after = n // 2, n - 1 - n // 2
-    padded = np.pad(grey.astype(np.int64), ((before, after), (before, after)), mode="edge")
-    rows = _window_sums(padded, n, axis=0)
-    sums = _window_sums(rows, n, axis=1)
+    # int32 holds any sum here (at most 255 x n x n, or 255 x a column's length
+    # in the running totals) at half the memory of int64: a 4K image stays cheap.
+    padded = np.pad(grey, ((before, after), (before, after)), mode="edge").astype(np.int32)
+    sums = _window_sums(_window_sums(padded, n, axis=0), n, axis=1)
     area = n * n
-    return ((2 * sums + area) // (2 * area)).astype(np.uint8)
+    sums *= 2
+    sums += area
+    sums //= 2 * area
+    return sums.astype(np.uint8)
 
 
 def _window_sums(values: np.ndarray[Any, Any], n: int, axis: int) -> np.ndarray[Any, Any]:
     """Sums of n consecutive values along an axis, by differences of a running total."""
-    total = np.cumsum(values, axis=axis)
-    zero = np.zeros_like(np.take(total, [0], axis=axis))
-    total = np.concatenate([zero, total], axis=axis)
-    length = values.shape[axis] - n + 1
-    upper = np.take(total, np.arange(n, n + length), axis=axis)
-    lower = np.take(total, np.arange(0, length), axis=axis)
-    sums: np.ndarray[Any, Any] = upper - lower
-    return sums
+    total = np.moveaxis(np.cumsum(values, axis=axis, dtype=np.int32), axis, 0)
+    sums = total[n - 1 :].copy()  # window i ends at i + n - 1 ...
+    sums[1:] -= total[: len(total) - n]  # ... and starts after the total at i - 1
+    return np.moveaxis(sums, 0, axis)
 
 
 def grey_to_rgb(grey: Grey) -> RGB:
