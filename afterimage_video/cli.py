@@ -15,7 +15,6 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn
 
-from .batch import export_presets
 from .errors import AfterimageError, InputError
 from .export import export
 from .grid import parse_size
@@ -92,6 +91,8 @@ def run_presets(args: argparse.Namespace) -> int:
     if args.jobs < 1:
         message = f"--jobs {args.jobs}: give at least 1"
         raise InputError(message)
+    from .batch import export_presets  # only here: it brings in multiprocessing
+
     paths = [find_preset(name) for name in args.presets] or preset_files(packaged_presets_dir())
     outcomes = export_presets(paths, args.out, args.jobs, args.force, _progress)
     failed = [outcome for outcome in outcomes if outcome.status == "failed"]

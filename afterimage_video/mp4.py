@@ -197,27 +197,28 @@ def encode_still(image: RGB, fps: int, options: Mp4Options) -> StillStream:
         "h264",
         "pipe:1",
     ]
-    stream = still_stream(_run(command, np.ascontiguousarray(image).data, "encoding"))
-    check_repeats(stream)
-    return stream
+    return still_stream(_run(command, np.ascontiguousarray(image).data, "encoding"))
 
 
-def check_repeats(stream: StillStream) -> None:
-    """Decode the IDR, the encoder's P frame and one rewritten copy: all must be one picture.
+def check_repeats(streams: Sequence[StillStream]) -> None:
+    """Decode each image's IDR, the encoder's P frame and one rewritten copy: one picture each.
 
     A P frame that leaves its reference unchanged leaves it unchanged however
-    often it is repeated, so three frames settle it.
+    often it is repeated, so three frames an image settle it; one decoder run
+    checks all the images.
     """
     frames = 3
-    data = annex_b([stream.sps, stream.pps]) + stream.chunk(frames, stream.repeats())
+    data = annex_b([streams[0].sps, streams[0].pps])
+    data += b"".join(stream.chunk(frames, stream.repeats()) for stream in streams)
     command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-f", "h264", "-i", "pipe:0"]
     command += ["-f", "framecrc", "pipe:1"]
     lines = _run(command, data, "checking the repeated frames").decode().splitlines()
-    hashes = [line.rsplit(",", 1)[-1].strip() for line in lines if not line.startswith("#")]
-    if len(hashes) != frames or len(set(hashes)) != 1:
+    crcs = [line.rsplit(",", 1)[-1].strip() for line in lines if not line.startswith("#")]
+    groups = [crcs[start : start + frames] for start in range(0, len(crcs), frames)]
+    if len(crcs) != frames * len(streams) or any(len(set(group)) != 1 for group in groups):
         message = (
-            "the encoder's repeat frame is not an exact copy of the image"
-            f" ({len(set(hashes))} distinct pictures in {len(hashes)} frames)"
+            "the encoder's repeat frame is not an exact copy of its image"
+            f" (decoded checksums: {', '.join(crcs)})"
         )
         raise OutputError(message)
 
@@ -239,6 +240,7 @@ def encode_stills(
     if not same_parameter_sets(streams):
         message = "the encoder gave the images different parameter sets; cannot join them"
         raise OutputError(message)
+    check_repeats(streams)
     return dict(zip(names, streams, strict=True))
 
 

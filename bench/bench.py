@@ -40,10 +40,6 @@ def timed(command: Sequence[str]) -> float:
     return time.perf_counter() - start
 
 
-def median_time(command: Sequence[str], repeats: int) -> float:
-    return statistics.median(timed(command) for _ in range(repeats))
-
-
 def frame_count(path: Path) -> int:
     command = [FFMPEG, "-hide_banner", "-loglevel", "error", "-i", str(path)]
     command += ["-map", "0:v", "-c", "copy", "-f", "framecrc", "-"]
@@ -127,30 +123,30 @@ def main() -> None:
 def run_bench(work: Path, render: list[str], repeats: int) -> None:
     stills = work / "stills"
     subprocess.run([*render, "--stills", str(stills)], check=True)
-    ours = work / "ours.mp4"
-    moviepy = work / "moviepy.mp4"
-    concat = work / "concat.mp4"
-    baseline = [str(HERE / "moviepy_baseline.py"), str(stills / "bias.png")]
-    concat_command = [FFMPEG, "-hide_banner", "-loglevel", "error", "-y", "-f", "concat"]
+    outputs = {name: work / f"{name}.mp4" for name in ("render", "moviepy", "concat")}
+    outputs |= {"4k-25s": work / "4k-25s.mp4", "4k-10min": work / "4k-10min.mp4"}
+    baseline = [sys.executable, str(HERE / "moviepy_baseline.py")]
+    baseline += [str(stills / "bias.png"), str(stills / "trigger-1.png")]
+    concat = [FFMPEG, "-hide_banner", "-loglevel", "error", "-y", "-f", "concat", "-safe", "0"]
     # fps=30 and -t 25 give exactly the 600 + 150 frames (checked below).
-    concat_command += ["-safe", "0", "-i", str(concat_list(stills)), "-vf", "fps=30", "-t", "25"]
-    concat_command += ["-c:v", "libx264", "-preset", "medium", "-crf", "18"]
-    concat_command += ["-pix_fmt", "yuv420p", str(concat)]
-    times = {
-        "render": median_time([*render, "-o", str(ours)], repeats),
-        "moviepy": median_time(
-            [sys.executable, *baseline, str(stills / "trigger-1.png"), str(moviepy)], repeats
-        ),
-        "concat": median_time(concat_command, repeats),
-    }
-    outputs = {"render": ours, "moviepy": moviepy, "concat": concat}
-    frames = {name: frame_count(path) for name, path in outputs.items()}
+    concat += ["-i", str(concat_list(stills)), "-vf", "fps=30", "-t", "25"]
+    concat += ["-c:v", "libx264", "-preset", "medium", "-crf", "18", "-pix_fmt", "yuv420p"]
     big = [*render, "--size", "3840x2160", "--fps", "60"]
-    short, long = work / "4k-25s.mp4", work / "4k-10min.mp4"
-    times["4k-25s"] = median_time([*big, "-o", str(short)], repeats)
-    times["4k-10min"] = median_time([*big, "--loop", "24", "-o", str(long)], repeats)
-    frames["4k-25s"], frames["4k-10min"] = frame_count(short), frame_count(long)
-    largest, tree = peak_memory([*big, "--loop", "24", "-o", str(long)])
+    commands = {
+        "moviepy": [*baseline, str(outputs["moviepy"])],
+        "concat": [*concat, str(outputs["concat"])],
+        "render": [*render, "-o", str(outputs["render"])],
+        "4k-25s": [*big, "-o", str(outputs["4k-25s"])],
+        "4k-10min": [*big, "--loop", "24", "-o", str(outputs["4k-10min"])],
+    }
+    # Round-robin, so that load from anything else on the machine falls on all alike.
+    runs: dict[str, list[float]] = {name: [] for name in commands}
+    for _ in range(repeats):
+        for name, command in commands.items():
+            runs[name].append(timed(command))
+    times = {name: statistics.median(values) for name, values in runs.items()}
+    frames = {name: frame_count(path) for name, path in outputs.items()}
+    largest, tree = peak_memory(commands["4k-10min"])
     report(times, frames, largest, tree, repeats)
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import subprocess
 from fractions import Fraction
 from pathlib import Path
 
@@ -18,8 +19,8 @@ from videotools import (
     sequence_images,
 )
 
-from afterimage_video import h264
-from afterimage_video.errors import InputError
+from afterimage_video import h264, mp4
+from afterimage_video.errors import InputError, OutputError
 from afterimage_video.grid import Geometry
 from afterimage_video.mp4 import Mp4Options, chunk_lengths, write_mp4
 from afterimage_video.timeline import Timing, plan
@@ -172,3 +173,22 @@ def test_rewriting_frame_num_changes_that_field_only() -> None:
         patched = h264.with_frame_num(rbsp, number, facts)
         assert h264.slice_frame_num(patched, facts) == number % 16
         assert h264.to_rbsp(patched)[3:] == rbsp[3:]
+
+
+def test_a_repeat_frame_that_changes_the_picture_is_caught() -> None:
+    # Encode two different frames: the P frame then carries the change, and
+    # repeating it would drift; the decoding check must refuse it.
+    images, _ = sequence_images(SMALL)
+    frames = np.concatenate([images["bias"], images["trigger-1"]])
+    arguments = mp4._codec_arguments(Mp4Options())
+    arguments[arguments.index("-vf") + 1] = "format=yuv420p"
+    command = [mp4.ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-f", "rawvideo"]
+    command += ["-pix_fmt", "rgb24", "-s", "160x120", "-framerate", "10", "-i", "pipe:0"]
+    command += [*arguments, "-f", "h264", "pipe:1"]
+    stream = h264.still_stream(
+        subprocess.run(command, input=frames.tobytes(), capture_output=True, check=True).stdout
+    )
+    with pytest.raises(OutputError, match="not an exact copy"):
+        mp4.check_repeats([stream])
+    good = mp4.encode_still(images["bias"], 10, Mp4Options())
+    mp4.check_repeats([good])
