@@ -165,10 +165,11 @@ def export_presets(
     """Export every preset into `directory`, reporting progress one line per preset."""
     todo, settled = plan_jobs(presets, directory, force)
     total = len(presets)
-    report(
-        f"{total} presets -> {directory}/: {len(todo)} to render with {jobs} jobs,"
-        f" {sum(o.status == 'up to date' for o in settled)} up to date"
-    )
+    up_to_date = sum(outcome.status == "up to date" for outcome in settled)
+    unreadable = len(settled) - up_to_date
+    summary = f"{total} presets -> {directory}/: {len(todo)} to render with {jobs} jobs,"
+    summary += f" {up_to_date} up to date"
+    report(summary + (f", {unreadable} that cannot be read" if unreadable else ""))
     outcomes: list[Outcome] = []
     for outcome in itertools.chain(settled, _completed(todo, jobs)):
         outcomes.append(outcome)
