@@ -20,7 +20,7 @@ from .export import export
 from .grid import parse_size
 from .manifest import package_version
 from .mp4 import DEFAULT_CRF, PROFILES
-from .pipeline import DEFAULT_BLUR, DEFAULT_SEED, RenderSettings
+from .pipeline import DEFAULT_BLUR, DEFAULT_SEED
 from .presets import (
     SequenceOptions,
     find_preset,
@@ -203,10 +203,6 @@ def options_from_args(args: argparse.Namespace) -> SequenceOptions:
         crf=args.crf,
         loop=args.loop,
     )
-
-
-def settings_from_args(args: argparse.Namespace) -> RenderSettings:
-    return render_settings(combined_options(args))
 
 
 def combined_options(args: argparse.Namespace) -> SequenceOptions:
