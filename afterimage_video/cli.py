@@ -7,24 +7,39 @@ Any :class:`AfterimageError` ends the run with exit status 2 and one
 from __future__ import annotations
 
 import argparse
+import os
+import signal
 import sys
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, NoReturn
 
-from .atomic import Writer, write_all
+from .atomic import write_all
 from .diagrams import diagram_writer
 from .errors import AfterimageError, InputError
-from .grid import Geometry, parse_size
-from .manifest import json_writer, manifest, manifest_path, package_version, to_json
+from .export import export
+from .grid import parse_size
+from .manifest import package_version, to_json
+from .mp4 import DEFAULT_CRF, PROFILES
 from .naive_model import check
-from .pipeline import DEFAULT_BLUR, DEFAULT_SEED, RenderSettings, render
+from .pipeline import DEFAULT_BLUR, DEFAULT_SEED
+from .presets import (
+    SequenceOptions,
+    find_preset,
+    load_preset,
+    overlay,
+    packaged_presets_dir,
+    preset_files,
+    preset_title,
+    render_settings,
+    video_request,
+)
 from .rules import BUILTIN_RULE_SETS, resolve_rule_set
 from .rules_report import list_text, report_document, report_text
-from .sheets import sheet_writer
-from .stills import still_writers
 from .target_options import add_target_options, targets_from_options
 from .text import DEFAULT_LETTER_HEIGHT
+from .timeline import ORDERS, parse_seconds, parse_seconds_list
 
 PROG = "afterimage-video"
 
@@ -45,6 +60,7 @@ def build_parser() -> Parser:
     rules = commands.add_parser("rules", help="the rule sets and their properties")
     rules_commands = rules.add_subparsers(dest="rules_command", required=True, parser_class=Parser)
     _add_rules_commands(rules_commands)
+    _add_presets(commands.add_parser("presets", help="the paper's sequences, and exporting them"))
     return parser
 
 
@@ -80,14 +96,56 @@ def _add_sheet_options(add: Any) -> None:
     )
 
 
+def _add_presets(presets: argparse.ArgumentParser) -> None:
+    commands = presets.add_subparsers(dest="presets_command", required=True, parser_class=Parser)
+    listing = commands.add_parser("list", help="the presets, one line each")
+    listing.add_argument(
+        "--dir", type=Path, help="a folder of presets (default: the packaged ones)"
+    )
+    exporting = commands.add_parser(
+        "export", help="render presets into a folder (clip + manifest), skipping up-to-date ones"
+    )
+    exporting.add_argument(
+        "presets", nargs="*", metavar="PRESET", help="preset files or names (default: all packaged)"
+    )
+    exporting.add_argument("--out", type=Path, default=Path("videos"), help="folder (videos)")
+    exporting.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="in parallel")
+    exporting.add_argument("--force", action="store_true", help="render even if up to date")
+
+
+def run_presets(args: argparse.Namespace) -> int:
+    if args.presets_command == "list":
+        directory = args.dir or packaged_presets_dir()
+        paths = preset_files(directory)
+        width = max((len(path.stem) for path in paths), default=0)
+        for path in paths:
+            print(f"{path.stem:<{width}}  {preset_title(path)}")
+        return 0
+    if args.jobs < 1:
+        message = f"--jobs {args.jobs}: give at least 1"
+        raise InputError(message)
+    from .batch import export_presets  # only here: it brings in multiprocessing
+
+    paths = [find_preset(name) for name in args.presets] or preset_files(packaged_presets_dir())
+    outcomes = export_presets(paths, args.out, args.jobs, args.force, _progress)
+    failed = [outcome for outcome in outcomes if outcome.status == "failed"]
+    for outcome in failed:
+        print(f"{PROG}: error: {outcome.name}: {outcome.detail}", file=sys.stderr)
+    return 2 if failed else 0
+
+
+def _progress(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)
+
+
 def _add_render(render_parser: argparse.ArgumentParser) -> None:
     add_target_options(render_parser)
     add = render_parser.add_argument
-    add("--rules", default="f6", metavar="f1..f6|RULES.toml", help="rule set (default f6)")
-    add("--seed", type=int, default=DEFAULT_SEED, help="seed of the random pair choice")
-    add("--square", type=int, default=25, metavar="M", help="cell size m in px (default 25)")
-    add("--blur", type=int, default=DEFAULT_BLUR, metavar="N", help="trigger box blur n (13)")
-    add("--size", default="800x600", metavar="WxH", help="image size (default 800x600)")
+    add("--rules", metavar="f1..f6|RULES.toml", help="rule set (default f6)")
+    add("--seed", type=int, help=f"seed of the random pair choice (default {DEFAULT_SEED})")
+    add("--square", type=int, metavar="M", help="cell size m in px (default 25)")
+    add("--blur", type=int, metavar="N", help=f"trigger box blur n (default {DEFAULT_BLUR})")
+    add("--size", metavar="WxH", help="image size (default 800x600)")
     add("--font", type=Path, metavar="FILE", help="a TTF/OTF font instead of the grid font")
     add(
         "--letter-height",
@@ -97,27 +155,89 @@ def _add_render(render_parser: argparse.ArgumentParser) -> None:
         help="capital height in cells (default 10: the grid font's natural size)",
     )
     add("--stills", type=Path, metavar="DIR", help="write bias.png, trigger-K.png, target-K.png")
-    add("-o", "--output", type=Path, metavar="OUT", help="output file; OUT.json is the manifest")
-    _add_sheet_options(add)
-
-
-def settings_from_args(args: argparse.Namespace) -> RenderSettings:
-    targets = targets_from_options(args)
-    if not targets:
-        message = (
-            "no target given: use --text WORD, --svg FILE, --image FILE, --grid FILE or"
-            " --pattern SPEC (two or more make a multi-trigger sequence)"
-        )
-        raise InputError(message)
-    width, height = parse_size(args.size)
-    return RenderSettings(
-        targets=targets,
-        rules=resolve_rule_set(args.rules),
-        seed=args.seed,
-        geometry=Geometry(width, height, args.square),
-        blur=args.blur,
-        ignore_naive_model=args.ignore_naive_model,
+    add(
+        "-o",
+        "--output",
+        type=Path,
+        metavar="OUT",
+        help="OUT.mp4 or OUT.gif: the video, plus its manifest OUT.json (OUT.json: manifest only)",
     )
+    _add_sheet_options(add)
+    _add_video_options(render_parser)
+
+
+def _add_video_options(render_parser: argparse.ArgumentParser) -> None:
+    """Timeline and video options of `render`; given ones override a preset's values."""
+    add = render_parser.add_argument
+    add(
+        "preset",
+        nargs="?",
+        metavar="PRESET.toml",
+        help="a preset file or the name of a packaged preset (presets list); options override it",
+    )
+    add("--fps", type=int, metavar="F", help="frames a second (default 30; 24, 25, 50, 60 ...)")
+    add(
+        "--bias-seconds",
+        metavar="S",
+        help="bias duration (default 20 s; 30 s with several triggers)",
+    )
+    add(
+        "--trigger-seconds",
+        metavar="S[,S...]",
+        help="trigger durations (default 5; with several triggers 1.5,5: first ones, last)",
+    )
+    add(
+        "--order",
+        choices=ORDERS,
+        help="afterimage: bias, then trigger(s) (default); normal: trigger(s) first, the control",
+    )
+    add(
+        "--profile",
+        choices=PROFILES,
+        help=(
+            "MP4 profile. browser (default): H.264 High, yuv420p, plays in browsers and"
+            " QuickTime, greys within 2/255. exact: lossless RGB, pixels equal to the stills;"
+            " for analysis, not for browsers or QuickTime, which cannot play it"
+        ),
+    )
+    add("--crf", type=float, help=f"MP4 quality of the browser profile (default {DEFAULT_CRF:g})")
+    add(
+        "--loop",
+        type=int,
+        metavar="N",
+        help="times to play: GIF 0 = forever (default); MP4: the sequence N times (default 1)",
+    )
+
+
+def options_from_args(args: argparse.Namespace) -> SequenceOptions:
+    """The options given on the command line; None where an option was not given."""
+    targets = targets_from_options(args)
+    return SequenceOptions(
+        targets=targets or None,
+        rules=None if args.rules is None else resolve_rule_set(args.rules),
+        seed=args.seed,
+        size=None if args.size is None else parse_size(args.size),
+        square=args.square,
+        blur=args.blur,
+        fps=args.fps,
+        bias_seconds=None
+        if args.bias_seconds is None
+        else parse_seconds(args.bias_seconds, "--bias-seconds"),
+        trigger_seconds=None
+        if args.trigger_seconds is None
+        else parse_seconds_list(args.trigger_seconds, "--trigger-seconds"),
+        order=args.order,
+        profile=args.profile,
+        crf=args.crf,
+        loop=args.loop,
+    )
+
+
+def combined_options(args: argparse.Namespace) -> SequenceOptions:
+    given = options_from_args(args)
+    if args.preset is None:
+        return given
+    return overlay(load_preset(find_preset(args.preset)).options, given)
 
 
 def run_render(args: argparse.Namespace) -> None:
@@ -125,15 +245,13 @@ def run_render(args: argparse.Namespace) -> None:
         message = "nothing to write: give -o OUT and/or --stills DIR (or --sheet SHEET.png)"
         raise InputError(message)
     crop = _sheet_crop(args)
-    rendered = render(settings_from_args(args))
-    outputs: dict[Path, Writer] = {}
-    if args.sheet is not None:
-        outputs[args.sheet] = sheet_writer(rendered, crop)
-    if args.stills is not None:
-        outputs.update(still_writers(args.stills, rendered.stills()))
-    if args.output is not None:
-        outputs[manifest_path(args.output)] = json_writer(manifest(rendered))
-    write_all(outputs)
+    options = combined_options(args)
+    request = replace(
+        video_request(options, args.output, args.stills), sheet=args.sheet, sheet_crop=crop
+    )
+    settings = replace(render_settings(options), ignore_naive_model=args.ignore_naive_model)
+    for note in export(settings, request):
+        print(f"{PROG}: note: {note}", file=sys.stderr)
 
 
 def _sheet_crop(args: argparse.Namespace) -> tuple[int, int] | None:
@@ -167,11 +285,19 @@ def run_rules(args: argparse.Namespace) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    # A terminated run unwinds like an interrupted one, so no temporary file stays behind.
+    signal.signal(signal.SIGTERM, _terminate)
     try:
         if args.command == "render":
             run_render(args)
+        elif args.command == "presets":
+            return run_presets(args)
         else:
             run_rules(args)
     except AfterimageError as error:
         parser.exit(2, f"{PROG}: error: {error}\n")
     return 0
+
+
+def _terminate(signum: int, frame: object) -> NoReturn:
+    raise SystemExit(128 + signum)

@@ -1,10 +1,15 @@
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import pytest
 
 from afterimage_video.cli import main
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+from videotools import build_block_font
 
 
 @pytest.fixture
@@ -20,3 +25,9 @@ def run_cli(capsys: pytest.CaptureFixture[str]):  # type: ignore[no-untyped-def]
         return status, captured.out, captured.err
 
     return run
+
+
+@pytest.fixture(scope="session")
+def block_font(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A tiny TTF of block letters, so video tests need no installed font."""
+    return build_block_font(tmp_path_factory.mktemp("font") / "blocks.ttf")
