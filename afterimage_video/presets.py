@@ -17,7 +17,6 @@ override the preset's values (see :func:`overlay`).
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Iterable
 from dataclasses import dataclass, fields
 from decimal import Decimal
@@ -32,6 +31,7 @@ from .grid import Geometry, parse_size
 from .mp4 import DEFAULT_CRF, Mp4Options
 from .pipeline import DEFAULT_BLUR, DEFAULT_SEED, RenderSettings
 from .rules import BUILTIN_RULE_SETS, RuleSet, load_rule_set_file
+from .sourcefile import read_toml
 from .target import TargetSpec, target_from_entry
 from .timeline import DEFAULT_FPS, Timing
 
@@ -203,17 +203,7 @@ def _crf(value: Any, path: Path) -> float | None:
 
 
 def read_document(path: Path) -> dict[str, Any]:
-    try:
-        return tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        message = f"{path}: preset file not found"
-        raise InputError(message) from None
-    except OSError as error:
-        message = f"{path}: cannot read preset: {error.strerror}"
-        raise InputError(message) from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
-        message = f"{path}: not a valid TOML file: {error}"
-        raise InputError(message) from None
+    return read_toml(path, "preset", InputError)
 
 
 def preset_title(path: Path) -> str:

@@ -8,13 +8,13 @@ way the paper names them; intensities are display intensities in [0, 1].
 from __future__ import annotations
 
 import itertools
-import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from .errors import RuleSetError
+from .sourcefile import read_toml
 
 
 @dataclass(frozen=True, order=True)
@@ -190,14 +190,7 @@ def _number(value: float) -> str:
 
 def load_rule_set_file(path: Path) -> RuleSet:
     """Read a rule set from TOML: ``pairs = [[bias, trigger, level], ...]``, optional ``name``."""
-    try:
-        document = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as error:
-        message = f"{path}: cannot read rule set: {error.strerror}"
-        raise RuleSetError(message) from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
-        message = f"{path}: not a valid TOML file: {error}"
-        raise RuleSetError(message) from None
+    document = read_toml(path, "rule set", RuleSetError)
     unknown = sorted(set(document) - {"name", "pairs"})
     if unknown:
         message = f"{path}: unknown key {unknown[0]!r}; a rule-set file has 'name' and 'pairs'"

@@ -1,10 +1,13 @@
-"""Reading a user's shape file with a size limit, so a huge file is refused before it is read."""
+"""Reading a user's files: shapes with a size limit, so a huge file is refused before it is
+read; TOML documents (presets, rule sets) with errors naming the file."""
 
 from __future__ import annotations
 
+import tomllib
 from pathlib import Path
+from typing import Any
 
-from .errors import ShapeError
+from .errors import AfterimageError, ShapeError
 
 
 def read_limited(path: Path, limit: int, what: str) -> bytes:
@@ -25,3 +28,18 @@ def read_limited(path: Path, limit: int, what: str) -> bytes:
         message = f"{path}: larger than {limit:,} bytes, the limit for {what} files"
         raise ShapeError(message)
     return data
+
+
+def read_toml(path: Path, what: str, error: type[AfterimageError]) -> dict[str, Any]:
+    """A TOML document; `error` raised with a message naming the file if it cannot be read."""
+    try:
+        return tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        message = f"{path}: cannot read {what}: no such file"
+    except IsADirectoryError:
+        message = f"{path}: cannot read {what}: is a folder"
+    except OSError as problem:
+        message = f"{path}: cannot read {what}: {problem.strerror}"
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as problem:
+        message = f"{path}: not a valid TOML file: {problem}"
+    raise error(message)
