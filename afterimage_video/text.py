@@ -50,7 +50,7 @@ def grid_font_path() -> Path:
 @lru_cache(maxsize=8)
 def load_font(path: Path) -> TTFont:
     try:
-        return TTFont(str(path), lazy=False)
+        return TTFont(str(path))
     except FileNotFoundError:
         message = f"{path}: font file not found"
         raise FontError(message) from None
