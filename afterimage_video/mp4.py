@@ -53,13 +53,6 @@ PRESETS = (
     "placebo",
 )
 DEFAULT_CRF = 18.0
-# The still is encoded as I + P. A P picture that adds no residual is what makes
-# it repeatable, so P is pushed far below I in quality: ipratio 10 puts the P
-# quantiser 6*log2(10) above the I quantiser instead of x264's usual
-# 6*log2(1.4). The crf handed to x264 is raised by the difference, so the
-# picture on screen (the I frame) has the quality that crf usually means.
-IPRATIO = 10.0
-CRF_SHIFT = 6 * math.log2(IPRATIO / 1.4)
 # Encoder memory per pixel, measured at 3840 x 2160 with one thread (~300 MB);
 # encoders run side by side only while their sum stays under the budget.
 ENCODER_BYTES_PER_PIXEL = 36
@@ -77,8 +70,8 @@ class Mp4Options:
         if self.profile not in PROFILES:
             message = f"MP4 profile {self.profile!r} is not one of {', '.join(PROFILES)}"
             raise InputError(message)
-        if not 0 <= self.crf <= 51 - CRF_SHIFT:
-            message = f"crf {self.crf:g} is outside 0..{51 - CRF_SHIFT:.0f}"
+        if not 0 <= self.crf <= 51:
+            message = f"crf {self.crf:g} is outside 0..51"
             raise InputError(message)
         if self.preset not in PRESETS:
             message = f"x264 preset {self.preset!r} is not one of {', '.join(PRESETS)}"
@@ -112,41 +105,28 @@ def keyframe_interval(fps: int, options: Mp4Options) -> int:
     return max(1, math.floor(options.keyframe_seconds * fps))
 
 
-def _codec_arguments(options: Mp4Options) -> list[str]:
-    common = "bframes=0:repeat-headers=1:aud=1:threads=1:colorprim=bt709:transfer=iec61966-2-1"
+# Greys map to limited-range luma with no chroma, whatever matrix a player
+# assumes; the sRGB transfer tag says the values mean what the stills' do.
+TO_YUV = (
+    "scale=out_color_matrix=bt709:out_range=tv:flags=accurate_rnd+full_chroma_int,format=yuv420p"
+)
+COMMON_PARAMS = "bframes=0:repeat-headers=1:aud=1:threads=1:colorprim=bt709:transfer=iec61966-2-1"
+
+
+def encoder_arguments(options: Mp4Options) -> list[str]:
+    """x264's settings for a profile; the input is rgb24 (exact) or yuv420p (browser) frames."""
     if options.profile == "exact":
         # Lossless RGB: no colour conversion, so every pixel survives as it is.
-        return [
-            "-vf",
-            "loop=loop=1:size=1:start=0",
-            "-c:v",
-            "libx264rgb",
-            "-preset",
-            options.preset,
-            "-qp",
-            "0",
-            "-pix_fmt",
-            "rgb24",
-            "-x264-params",
-            common,
-        ]
-    # Greys map to limited-range luma with no chroma, whatever matrix a player
-    # assumes; the sRGB transfer tag says the values mean what the stills' do.
-    convert = (
-        "scale=out_color_matrix=bt709:out_range=tv:flags=accurate_rnd+full_chroma_int,"
-        "format=yuv420p,loop=loop=1:size=1:start=0"
-    )
-    crf = f"{options.crf + CRF_SHIFT:.2f}"
-    params = f"{common}:colormatrix=bt709:aq-mode=0:mbtree=0:rc-lookahead=0:ipratio={IPRATIO:g}"
+        lossless = ["-c:v", "libx264rgb", "-preset", options.preset, "-qp", "0"]
+        return [*lossless, "-pix_fmt", "rgb24", "-x264-params", COMMON_PARAMS]
+    params = f"{COMMON_PARAMS}:colormatrix=bt709:aq-mode=0:mbtree=0:rc-lookahead=0"
     return [
-        "-vf",
-        convert,
         "-c:v",
         "libx264",
         "-preset",
         options.preset,
         "-crf",
-        crf,
+        f"{options.crf:g}",
         "-profile:v",
         "high",
         "-pix_fmt",
@@ -156,6 +136,12 @@ def _codec_arguments(options: Mp4Options) -> list[str]:
         "-x264-params",
         params,
     ]
+
+
+def _raw_input(pix_fmt: str, width: int, height: int, fps: int) -> list[str]:
+    """An ffmpeg command line up to its input: raw frames on stdin."""
+    raw = ["-f", "rawvideo", "-pix_fmt", pix_fmt, "-s", f"{width}x{height}"]
+    return [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", *raw, "-r", str(fps), "-i", "-"]
 
 
 def _run(command: Sequence[str], data: Any, what: str) -> bytes:
@@ -172,32 +158,45 @@ def _run(command: Sequence[str], data: Any, what: str) -> bytes:
     return output
 
 
-def encode_still(image: RGB, fps: int, options: Mp4Options) -> StillStream:
-    """Two frames of one image through x264, parsed into an IDR and a repeat slice."""
+def to_yuv420p(image: RGB) -> bytes:
+    """The one colour conversion: the stills' RGB to the stream's limited-range BT.709 4:2:0."""
     height, width = image.shape[:2]
-    command = [
-        ffmpeg_exe(),
-        "-hide_banner",
-        "-loglevel",
-        "error",
-        "-f",
-        "rawvideo",
-        "-pix_fmt",
-        "rgb24",
-        "-s",
-        f"{width}x{height}",
-        "-framerate",
-        str(fps),
-        "-i",
-        "pipe:0",
-        *_codec_arguments(options),
-        "-frames:v",
-        "2",
-        "-f",
-        "h264",
-        "pipe:1",
-    ]
-    return still_stream(_run(command, np.ascontiguousarray(image).data, "encoding"))
+    command = [*_raw_input("rgb24", width, height, 1), "-vf", TO_YUV, "-f", "rawvideo", "pipe:1"]
+    return _run(command, np.ascontiguousarray(image).data, "converting to YUV")
+
+
+def encode_frames(
+    frames: bytes, pix_fmt: str, size: tuple[int, int], count: int, fps: int, options: Mp4Options
+) -> bytes:
+    """`count` raw frames through x264, as an Annex B stream."""
+    command = [*_raw_input(pix_fmt, size[0], size[1], fps), *encoder_arguments(options)]
+    command += ["-frames:v", str(count), "-f", "h264", "pipe:1"]
+    return _run(command, frames, "encoding")
+
+
+def decode_to_yuv420p(stream: bytes) -> bytes:
+    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-f", "h264", "-i", "pipe:0"]
+    command += ["-f", "rawvideo", "-pix_fmt", "yuv420p", "pipe:1"]
+    return _run(command, stream, "decoding the keyframe")
+
+
+def encode_still(image: RGB, fps: int, options: Mp4Options) -> StillStream:
+    """An IDR picture of one image and a P picture that repeats it, parsed for copying.
+
+    The P picture repeats its reference exactly only if it codes no residual,
+    that is if its source equals the decoded IDR picture. Lossless coding gives
+    that at once; lossy coding is given the decoded IDR picture itself as the
+    second frame's source (H.264 decoding is exact, so it is x264's reference).
+    """
+    height, width = image.shape[:2]
+    if options.profile == "exact":
+        rgb = np.ascontiguousarray(image).tobytes()
+        return still_stream(encode_frames(rgb * 2, "rgb24", (width, height), 2, fps, options))
+    source = to_yuv420p(image)
+    keyframe = encode_frames(source, "yuv420p", (width, height), 1, fps, options)
+    reference = decode_to_yuv420p(keyframe)
+    stream = encode_frames(source + reference, "yuv420p", (width, height), 2, fps, options)
+    return still_stream(stream)
 
 
 def check_repeats(streams: Sequence[StillStream]) -> None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import subprocess
 from fractions import Fraction
 from pathlib import Path
 
@@ -179,15 +178,9 @@ def test_a_repeat_frame_that_changes_the_picture_is_caught() -> None:
     # Encode two different frames: the P frame then carries the change, and
     # repeating it would drift; the decoding check must refuse it.
     images, _ = sequence_images(SMALL)
-    frames = np.concatenate([images["bias"], images["trigger-1"]])
-    arguments = mp4._codec_arguments(Mp4Options())
-    arguments[arguments.index("-vf") + 1] = "format=yuv420p"
-    command = [mp4.ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-f", "rawvideo"]
-    command += ["-pix_fmt", "rgb24", "-s", "160x120", "-framerate", "10", "-i", "pipe:0"]
-    command += [*arguments, "-f", "h264", "pipe:1"]
-    stream = h264.still_stream(
-        subprocess.run(command, input=frames.tobytes(), capture_output=True, check=True).stdout
-    )
+    frames = mp4.to_yuv420p(images["bias"]) + mp4.to_yuv420p(images["trigger-1"])
+    options = Mp4Options()
+    stream = h264.still_stream(mp4.encode_frames(frames, "yuv420p", (160, 120), 2, 10, options))
     with pytest.raises(OutputError, match="not an exact copy"):
         mp4.check_repeats([stream])
     good = mp4.encode_still(images["bias"], 10, Mp4Options())
