@@ -16,7 +16,6 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from .atomic import write_all
-from .diagrams import diagram_writer
 from .errors import AfterimageError, InputError
 from .export import export
 from .grid import parse_size
@@ -269,6 +268,8 @@ def run_rules(args: argparse.Namespace) -> None:
         return
     rules = resolve_rule_set(args.name)
     if args.rules_command == "diagram":
+        from .diagrams import diagram_writer  # only here: drawing is no part of render's start-up
+
         write_all({path: diagram_writer(rules, path) for path in args.output})
         return
     if args.json:

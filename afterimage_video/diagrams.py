@@ -14,9 +14,9 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from html import escape
 from pathlib import Path
 from typing import Any
-from xml.sax.saxutils import escape, quoteattr
 
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
@@ -403,9 +403,9 @@ def _svg_element(shape: Shape) -> str:
     # 0.7 em); dominant-baseline would say this directly, but not every renderer honours it.
     baseline = shape.y + shape.size * 0.35
     return (
-        f'<text x="{_n(shape.x)}" y="{_n(baseline)}" font-family={quoteattr(FONT_FAMILY)}'
+        f'<text x="{_n(shape.x)}" y="{_n(baseline)}" font-family="{escape(FONT_FAMILY)}"'
         f' font-size="{_n(shape.size)}" fill="{_hex(shape.colour)}"'
-        f' text-anchor="{shape.anchor}">{escape(shape.text)}</text>'
+        f' text-anchor="{shape.anchor}">{escape(shape.text, quote=False)}</text>'
     )
 
 

@@ -105,11 +105,9 @@ def keyframe_interval(fps: int, options: Mp4Options) -> int:
     return max(1, math.floor(options.keyframe_seconds * fps))
 
 
-# Greys map to limited-range luma with no chroma, whatever matrix a player
-# assumes; the sRGB transfer tag says the values mean what the stills' do.
-TO_YUV = (
-    "scale=out_color_matrix=bt709:out_range=tv:flags=accurate_rnd+full_chroma_int,format=yuv420p"
-)
+# BT.709 luma weights. Greys map to limited-range luma with no chroma, whatever
+# matrix a player assumes; the sRGB transfer tag says the values mean what the stills' do.
+KR, KB = 0.2126, 0.0722
 COMMON_PARAMS = "bframes=0:repeat-headers=1:aud=1:threads=1:colorprim=bt709:transfer=iec61966-2-1"
 
 
@@ -159,10 +157,24 @@ def _run(command: Sequence[str], data: Any, what: str) -> bytes:
 
 
 def to_yuv420p(image: RGB) -> bytes:
-    """The one colour conversion: the stills' RGB to the stream's limited-range BT.709 4:2:0."""
-    height, width = image.shape[:2]
-    command = [*_raw_input("rgb24", width, height, 1), "-vf", TO_YUV, "-f", "rawvideo", "pipe:1"]
-    return _run(command, np.ascontiguousarray(image).data, "converting to YUV")
+    """The stills' RGB as limited-range BT.709 4:2:0 planes, rounded half up.
+
+    Computed here rather than by a scaler so that the one conversion is written
+    down: luma per pixel, chroma from the mean of each 2 x 2 block (even sizes).
+    """
+    rgb = np.asarray(image, dtype=np.float64) / 255
+    red, green, blue = rgb[:, :, 0], rgb[:, :, 1], rgb[:, :, 2]
+    luma = KR * red + (1 - KR - KB) * green + KB * blue
+    height, width = luma.shape
+
+    def block_mean(plane: np.ndarray[Any, Any]) -> np.ndarray[Any, Any]:
+        means: np.ndarray[Any, Any] = plane.reshape(height // 2, 2, width // 2, 2).mean((1, 3))
+        return means
+
+    cb = block_mean(blue - luma) / (2 * (1 - KB))
+    cr = block_mean(red - luma) / (2 * (1 - KR))
+    planes = (16 + 219 * luma, 128 + 224 * cb, 128 + 224 * cr)
+    return b"".join(np.floor(plane + 0.5).astype(np.uint8).tobytes() for plane in planes)
 
 
 def encode_frames(

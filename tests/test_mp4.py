@@ -185,3 +185,17 @@ def test_a_repeat_frame_that_changes_the_picture_is_caught() -> None:
         mp4.check_repeats([stream])
     good = mp4.encode_still(images["bias"], 10, Mp4Options())
     mp4.check_repeats([good])
+
+
+def test_yuv_conversion_is_bt709_limited_range() -> None:
+    # Textbook BT.709 limited-range values: grey g -> Y = 16 + 219 g / 255 with no chroma;
+    # pure green (0, 255, 0) -> (Y, Cb, Cr) = (173, 42, 26).
+    image = np.zeros((2, 4, 3), dtype=np.uint8)
+    image[:, :2] = 128
+    image[:, 2:] = (0, 255, 0)
+    planes = np.frombuffer(mp4.to_yuv420p(image), dtype=np.uint8)
+    luma, cb, cr = planes[:8].reshape(2, 4), planes[8:10], planes[10:12]
+    assert luma[:, :2].tolist() == [[126, 126], [126, 126]]  # 16 + 219 x 128 / 255 = 125.9
+    assert luma[:, 2:].tolist() == [[173, 173], [173, 173]]
+    assert cb.tolist() == [128, 42]
+    assert cr.tolist() == [128, 26]
