@@ -6,7 +6,7 @@ Settings arrive as a frozen :class:`RenderSettings`; the result is a frozen
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -15,8 +15,9 @@ from .encode import encode_sequence
 from .grid import Geometry
 from .images import Crosshair, bias_image, check_blur, target_image, trigger_image
 from .naive_model import require_consistent
+from .properties import word_levels
 from .rules import BUILTIN_RULE_SETS, RuleSet
-from .target import TargetSpec, target_grid
+from .target import TargetSpec, TextTarget, target_grid
 
 Grid = np.ndarray[Any, np.dtype[np.int64]]
 Intensities = np.ndarray[Any, np.dtype[np.float64]]
@@ -60,13 +61,22 @@ class Rendered:
         return named
 
 
+def with_word_levels(spec: TargetSpec, rules: RuleSet) -> TargetSpec:
+    """A text target with its word and background levels chosen for this rule set."""
+    if not isinstance(spec, TextTarget):
+        return spec
+    level, background = word_levels(rules, spec.level, spec.background)
+    return replace(spec, level=level, background=background)
+
+
 def render(settings: RenderSettings) -> Rendered:
     """Targets to the bias image and one blurred trigger image per target."""
     geometry, rules = settings.geometry, settings.rules
     check_blur(settings.blur, geometry.square)
     if not settings.ignore_naive_model:
         require_consistent(rules)
-    targets = tuple(target_grid(spec, geometry, rules.levels) for spec in settings.targets)
+    specs = tuple(with_word_levels(spec, rules) for spec in settings.targets)
+    targets = tuple(target_grid(spec, geometry, rules.levels) for spec in specs)
     encoded = encode_sequence(targets, rules, settings.seed)
     return Rendered(
         settings=settings,

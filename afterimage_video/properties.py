@@ -301,3 +301,27 @@ def classification(found: Properties) -> str:
     if found.partially_ambiguous.holds and neither:
         words.append("partially ambiguous")
     return ", ".join(words) if words else "neither ambiguous nor scrambling"
+
+
+def word_levels(
+    rules: RuleSet, level: int | None = None, background: int | None = None
+) -> tuple[int, int]:
+    """(word, background) levels for text, filling in the ones not given.
+
+    A word's background covers most of the grid, so by default it is the level
+    reached from the most bias and trigger intensities (on a tie, the darkest):
+    its pairs spread the most greys at random over the bias and trigger images.
+    For f3 that is a2, whose pairs use both biases and both triggers, where a1
+    or a3 would show as one solid grey (Section 2.4.1). The word then takes the
+    lightest other level.
+    """
+
+    def spread(rank: int) -> tuple[int, int]:
+        count = len(sources(rules, "bias", rank)) + len(sources(rules, "trigger", rank))
+        return count, -rank
+
+    if background is None:
+        background = max((r for r in levels(rules) if r != level), key=spread)
+    if level is None:
+        level = max(r for r in levels(rules) if r != background)
+    return level, background

@@ -6,11 +6,13 @@ grid or a built-in pattern (optionally with a symbol over it).
 kind's own module does the work. Coverage at or above one half puts a cell in
 a shape, so a cell is drawn when most of it is ink.
 
-Levels: a word is drawn at `level` (default the lightest, a_|A|) on
-`background` (default the darkest, a_1). An SVG's fills and a bitmap's greys
-pick levels by their lightness (see :mod:`lightness`) on a background of a_1,
-unless `background` says otherwise (or, for an SVG, a background rectangle);
-an SVG's `level` draws every shape at that one level instead.
+Levels: a word is drawn at `level` (here by default the lightest, a_|A|) on
+`background` (here by default the darkest, a_1); the pipeline first fills in
+the levels not given for its rule set (:func:`properties.word_levels`). An
+SVG's fills and a bitmap's greys pick levels by their lightness (see
+:mod:`lightness`) on a background of a_1, unless `background` says otherwise
+(or, for an SVG, a background rectangle); an SVG's `level` draws every shape at
+that one level instead.
 """
 
 from __future__ import annotations
@@ -48,8 +50,8 @@ class TextTarget:
     word: str
     font: Path | None = None
     letter_height: float = DEFAULT_LETTER_HEIGHT
-    level: int | None = None  # default: the lightest level, a_|A|
-    background: int | None = None  # default: the darkest level, a_1
+    level: int | None = None  # None: chosen for the rule set (properties.word_levels)
+    background: int | None = None
     offset: Offset = NO_OFFSET
 
     @property

@@ -153,12 +153,18 @@ def add_target_options(parser: argparse.ArgumentParser) -> None:
         help="move --text/--svg/--image/--grid targets by whole cells from the crosshair"
         " (right, down); write --offset=-3,2 for negative columns",
     )
-    add("--text-level", type=parse_level, metavar="N", help="level of --text words (default |A|)")
+    add(
+        "--text-level",
+        type=parse_level,
+        metavar="N",
+        help="level of --text words (default: see README)",
+    )
     add(
         "--background-level",
         type=parse_level,
         metavar="N",
-        help="level of the cells outside the shape for --text/--svg/--image/--grid (default 1)",
+        help="level of the cells outside the shape for --text/--svg/--image/--grid"
+        " (default 1; for text the rule set's most ambiguous level, a2 for f3)",
     )
     add(
         "--thresholds",

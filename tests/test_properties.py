@@ -22,6 +22,7 @@ from afterimage_video.properties import (
     prop4,
     properties,
     separated,
+    word_levels,
 )
 from afterimage_video.rules import BUILTIN_RULE_SETS, Pair, RuleSet
 
@@ -327,3 +328,15 @@ def test_f5_middle_biases_wider_apart_than_f6_middle_triggers() -> None:
     f6_middle = F["f6"].trigger_intensities[1:3]
     assert f5_middle == (0.43, 0.57) and f6_middle == (0.48, 0.52)
     assert f5_middle[1] - f5_middle[0] > f6_middle[1] - f6_middle[0]
+
+
+def test_word_levels_put_the_background_at_the_most_ambiguous_level() -> None:
+    # f3's a2 comes from both biases and both triggers; a1 and a3 from one of each
+    # (Section 2.4.1: they "reoccur, in unambiguously differing greyscale levels").
+    f3 = BUILTIN_RULE_SETS["f3"]
+    assert word_levels(f3) == (3, 2)
+    assert word_levels(f3, level=1) == (1, 2)
+    assert word_levels(f3, level=2) == (2, 1)  # a1 and a3 tie: the darker
+    assert word_levels(f3, background=3) == (2, 3)
+    for name in ("f1", "f2", "f4", "f5", "f6"):  # two levels, each as spread as the other
+        assert word_levels(BUILTIN_RULE_SETS[name]) == (2, 1)

@@ -133,3 +133,16 @@ def test_trigger_of_f6_holds_four_greys_at_cell_centres() -> None:
     rendered = render(RenderSettings((TextTarget("hello"),), BUILTIN_RULE_SETS["f6"], seed=7))
     centres = rendered.trigger_images[0][12::25, 12::25, 0]
     assert set(np.unique(centres)) == {64, 122, 133, 189}  # 0.25, 0.48, 0.52, 0.74 x 255
+
+
+def test_f3_words_default_to_a3_on_an_a2_background_of_random_greys() -> None:
+    # With a2 as background, both the bias and the trigger around the word are random
+    # (f3's a2 pairs are (0, .37) and (1, .63)), so the word is not a lone solid shape
+    # on a solid ground.
+    rendered = render(RenderSettings((TextTarget("light"),), BUILTIN_RULE_SETS["f3"], seed=13))
+    target = rendered.targets[0]
+    assert set(np.unique(target)) == {2, 3}
+    background = target == 2
+    assert 0.4 < (rendered.bias[background] == 1).mean() < 0.6
+    assert 0.4 < (rendered.triggers[0][background] == 0.63).mean() < 0.6
+    assert np.all(rendered.bias[~background] == 0)  # a3 = f3(0, 0.63): the risk the paper names
