@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: test lint videos clean
+.PHONY: test videos clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -13,8 +13,8 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 test: $(STAMP)
-	$(BIN)/ruff check afterimage_video tests bench
-	$(BIN)/ruff format --check afterimage_video tests bench
+	$(BIN)/ruff check afterimage_video tests bench tools
+	$(BIN)/ruff format --check afterimage_video tests bench tools
 	$(BIN)/mypy afterimage_video
 	$(BIN)/pytest -q
 

@@ -108,6 +108,7 @@ def keyframe_interval(fps: int, options: Mp4Options) -> int:
 # BT.709 luma weights. Greys map to limited-range luma with no chroma, whatever
 # matrix a player assumes; the sRGB transfer tag says the values mean what the stills' do.
 KR, KB = 0.2126, 0.0722
+YUV_BAND_ROWS = 64  # even, so that every band holds whole 2 x 2 chroma blocks
 COMMON_PARAMS = "bframes=0:repeat-headers=1:aud=1:threads=1:colorprim=bt709:transfer=iec61966-2-1"
 
 
@@ -161,8 +162,15 @@ def to_yuv420p(image: RGB) -> bytes:
 
     Computed here rather than by a scaler so that the one conversion is written
     down: luma per pixel, chroma from the mean of each 2 x 2 block (even sizes).
+    Bands of rows keep the float work small even at 4K.
     """
-    rgb = np.asarray(image, dtype=np.float64) / 255
+    height = image.shape[0]
+    bands = [_yuv_band(image[top : top + YUV_BAND_ROWS]) for top in range(0, height, YUV_BAND_ROWS)]
+    return b"".join(b"".join(band[plane] for band in bands) for plane in range(3))
+
+
+def _yuv_band(rows: RGB) -> tuple[bytes, bytes, bytes]:
+    rgb = rows.astype(np.float32) / 255
     red, green, blue = rgb[:, :, 0], rgb[:, :, 1], rgb[:, :, 2]
     luma = KR * red + (1 - KR - KB) * green + KB * blue
     height, width = luma.shape
@@ -173,8 +181,11 @@ def to_yuv420p(image: RGB) -> bytes:
 
     cb = block_mean(blue - luma) / (2 * (1 - KB))
     cr = block_mean(red - luma) / (2 * (1 - KR))
-    planes = (16 + 219 * luma, 128 + 224 * cb, 128 + 224 * cr)
-    return b"".join(np.floor(plane + 0.5).astype(np.uint8).tobytes() for plane in planes)
+    y_plane, cb_plane, cr_plane = (
+        np.floor(plane + 0.5).astype(np.uint8).tobytes()
+        for plane in (16 + 219 * luma, 128 + 224 * cb, 128 + 224 * cr)
+    )
+    return y_plane, cb_plane, cr_plane
 
 
 def encode_frames(

@@ -1,5 +1,6 @@
 """Draw the README's gallery with the tool itself: for each rule set f1..f6 its diagram
-(PNG and SVG) and a contact sheet of a render, and the multi-trigger sheet of Figure 11.
+(PNG and SVG) and a contact sheet of a render, the multi-trigger sheet of Figure 11, and
+sheets of a symbol on a pattern, an SVG logo and a three-tone drawing.
 
     python tools/gallery.py [--out docs/gallery] [--font FILE --letter-height N]
 
@@ -37,7 +38,7 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=Path("docs/gallery"))
     parser.add_argument("--font", help="a TTF/OTF instead of the grid font")
     parser.add_argument("--letter-height", help="capital height in cells")
-    parser.add_argument("--crop", default="600x300", help="middle section of the sheets, WxH")
+    parser.add_argument("--crop", default="640x320", help="middle section of the sheets, WxH")
     args = parser.parse_args()
     text_options: list[str] = []
     if args.font:
@@ -57,6 +58,20 @@ def main() -> None:
     run(
         "render", *words, "--rules", "f6", "--seed", str(SEED), *text_options,
         "--sheet", str(out / "f6-hello-world-sheet.png"), "--sheet-crop", args.crop,
+    )  # fmt: skip
+    # Shapes beyond words: Video Example II's symbol on a pattern, an SVG logo, and a
+    # three-tone drawing driving f3's three levels.
+    run(
+        "render", "presets/video-example-2-f1-symbol-pattern.toml",
+        "--sheet", str(out / "video-example-2-sheet.png"),
+    )  # fmt: skip
+    run(
+        "render", "--svg", "examples/logo.svg", "--rules", "f6", "--seed", str(SEED),
+        "--sheet", str(out / "logo-f6-sheet.png"),
+    )  # fmt: skip
+    run(
+        "render", "--svg", "examples/three-tone.svg", "--rules", "f3", "--seed", str(SEED),
+        "--sheet", str(out / "three-tone-f3-sheet.png"),
     )  # fmt: skip
 
 
