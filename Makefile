@@ -13,6 +13,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 test: $(STAMP)
+	sh tools/ensure-tesseract
 	$(BIN)/ruff check afterimage_video tests bench tools
 	$(BIN)/ruff format --check afterimage_video tests bench tools
 	$(BIN)/mypy afterimage_video
