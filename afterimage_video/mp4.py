@@ -112,13 +112,19 @@ YUV_BAND_ROWS = 64  # even, so that every band holds whole 2 x 2 chroma blocks
 COMMON_PARAMS = "bframes=0:repeat-headers=1:aud=1:threads=1:colorprim=bt709:transfer=iec61966-2-1"
 
 
-def encoder_arguments(options: Mp4Options) -> list[str]:
-    """x264's settings for a profile; the input is rgb24 (exact) or yuv420p (browser) frames."""
+def encoder_arguments(options: Mp4Options, crop: tuple[int, int] = (0, 0)) -> list[str]:
+    """x264's settings for a profile; the input is rgb24 (exact) or yuv420p (browser) frames.
+
+    `crop` is (right, bottom): padding columns and rows of the input that the
+    stream marks as cropped, so that players show the picture without them.
+    """
     if options.profile == "exact":
         # Lossless RGB: no colour conversion, so every pixel survives as it is.
         lossless = ["-c:v", "libx264rgb", "-preset", options.preset, "-qp", "0"]
         return [*lossless, "-pix_fmt", "rgb24", "-x264-params", COMMON_PARAMS]
     params = f"{COMMON_PARAMS}:colormatrix=bt709:aq-mode=0:mbtree=0:rc-lookahead=0"
+    if crop != (0, 0):
+        params += f":crop-rect=0,0,{crop[0]},{crop[1]}"
     return [
         "-c:v",
         "libx264",
@@ -189,18 +195,53 @@ def _yuv_band(rows: RGB) -> tuple[bytes, bytes, bytes]:
 
 
 def encode_frames(
-    frames: bytes, pix_fmt: str, size: tuple[int, int], count: int, fps: int, options: Mp4Options
+    frames: bytes,
+    pix_fmt: str,
+    size: tuple[int, int],
+    count: int,
+    fps: int,
+    options: Mp4Options,
+    crop: tuple[int, int] = (0, 0),
 ) -> bytes:
     """`count` raw frames through x264, as an Annex B stream."""
-    command = [*_raw_input(pix_fmt, size[0], size[1], fps), *encoder_arguments(options)]
+    command = [*_raw_input(pix_fmt, size[0], size[1], fps), *encoder_arguments(options, crop)]
     command += ["-frames:v", str(count), "-f", "h264", "pipe:1"]
     return _run(command, frames, "encoding")
 
 
 def decode_to_yuv420p(stream: bytes) -> bytes:
-    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-f", "h264", "-i", "pipe:0"]
-    command += ["-f", "rawvideo", "-pix_fmt", "yuv420p", "pipe:1"]
+    """The stream's pictures whole: padding rows and columns kept, not cropped away."""
+    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-apply_cropping", "0"]
+    command += ["-f", "h264", "-i", "pipe:0", "-f", "rawvideo", "-pix_fmt", "yuv420p", "pipe:1"]
     return _run(command, stream, "decoding the keyframe")
+
+
+MACROBLOCK = 16
+
+
+def macroblock_padding(width: int, height: int) -> tuple[int, int]:
+    """Columns and rows that make the size whole macroblocks."""
+    return -width % MACROBLOCK, -height % MACROBLOCK
+
+
+def padded_yuv420p(image: RGB) -> bytes:
+    """The image as yuv420p planes grown to whole macroblocks by repeating their edges.
+
+    x264 pads a frame that way itself, but then its reference holds padding the
+    decoder reconstructed, not the repeated edge of the second frame's source:
+    the P picture codes that difference, and deblocking carries it into the
+    last visible rows, so the copies drift. Padded here, the decoded keyframe
+    is whole, the P picture's source equals its reference everywhere, and the
+    stream's cropping hides the padding from players.
+    """
+    height, width = image.shape[:2]
+    right, bottom = macroblock_padding(width, height)
+    planes = np.frombuffer(to_yuv420p(image), dtype=np.uint8)
+    luma = planes[: width * height].reshape(height, width)
+    chroma = planes[width * height :].reshape(2, height // 2, width // 2)
+    luma = np.pad(luma, ((0, bottom), (0, right)), mode="edge")
+    chroma = np.pad(chroma, ((0, 0), (0, bottom // 2), (0, right // 2)), mode="edge")
+    return luma.tobytes() + chroma.tobytes()
 
 
 def encode_still(image: RGB, fps: int, options: Mp4Options) -> StillStream:
@@ -208,17 +249,20 @@ def encode_still(image: RGB, fps: int, options: Mp4Options) -> StillStream:
 
     The P picture repeats its reference exactly only if it codes no residual,
     that is if its source equals the decoded IDR picture. Lossless coding gives
-    that at once; lossy coding is given the decoded IDR picture itself as the
-    second frame's source (H.264 decoding is exact, so it is x264's reference).
+    that at once; lossy coding is given the decoded IDR picture itself, whole
+    macroblocks with their padding (see :func:`padded_yuv420p`), as the second
+    frame's source (H.264 decoding is exact, so it is x264's reference).
     """
     height, width = image.shape[:2]
     if options.profile == "exact":
         rgb = np.ascontiguousarray(image).tobytes()
         return still_stream(encode_frames(rgb * 2, "rgb24", (width, height), 2, fps, options))
-    source = to_yuv420p(image)
-    keyframe = encode_frames(source, "yuv420p", (width, height), 1, fps, options)
+    right, bottom = macroblock_padding(width, height)
+    size = (width + right, height + bottom)
+    source = padded_yuv420p(image)
+    keyframe = encode_frames(source, "yuv420p", size, 1, fps, options, (right, bottom))
     reference = decode_to_yuv420p(keyframe)
-    stream = encode_frames(source + reference, "yuv420p", (width, height), 2, fps, options)
+    stream = encode_frames(source + reference, "yuv420p", size, 2, fps, options, (right, bottom))
     return still_stream(stream)
 
 

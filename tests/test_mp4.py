@@ -22,6 +22,8 @@ from afterimage_video import h264, mp4
 from afterimage_video.errors import InputError, OutputError
 from afterimage_video.grid import Geometry
 from afterimage_video.mp4 import Mp4Options, chunk_lengths, write_mp4
+from afterimage_video.pipeline import RenderSettings, render
+from afterimage_video.target import TextTarget
 from afterimage_video.timeline import Timing, plan
 
 SMALL = Geometry(160, 120, 10)
@@ -199,3 +201,12 @@ def test_yuv_conversion_is_bt709_limited_range() -> None:
     assert luma[:, 2:].tolist() == [[173, 173], [173, 173]]
     assert cb.tolist() == [128, 42]
     assert cr.tolist() == [128, 26]
+
+
+def test_repeats_stay_exact_when_the_size_is_not_whole_macroblocks() -> None:
+    # 600 rows are 37.5 macroblocks. Left to pad the frame itself, x264 would code the
+    # difference between the keyframe's decoded padding and the P source's repeated edge
+    # (at 10 fps and crf 18 for this image), and deblocking would carry it into row 599.
+    settings = RenderSettings(targets=(TextTarget("hi"),), geometry=Geometry(800, 600, 13), blur=13)
+    trigger = render(settings).trigger_images[0]
+    mp4.check_repeats([mp4.encode_still(trigger, 10, Mp4Options(crf=18))])
