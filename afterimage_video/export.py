@@ -4,6 +4,10 @@
 output to :func:`afterimage_video.atomic.write_all`, so a run writes all of
 them or none. The format follows the output's suffix: ``.mp4``, ``.gif``, or
 ``.json`` for the manifest alone.
+
+The writers know nothing of grids; this module does, and tells them, as
+masks, which pixels are cell centres (whose greys the MP4 keeps within 2/255)
+and which the crosshair covers.
 """
 
 from __future__ import annotations
@@ -13,17 +17,22 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from .atomic import Writer, write_all
-from .errors import InputError
+from .errors import InputError, OutputError
 from .gif import gif_plan, gif_writer
+from .grid import Geometry
+from .images import Crosshair, draw_crosshair
 from .manifest import json_writer, manifest_path, sequence_manifest
-from .mp4 import Mp4Options, mp4_writer
+from .mp4 import Mp4Options, Mp4Video, encode_video, mp4_writer
 from .pipeline import Rendered, RenderSettings, render
 from .sheets import sheet_writer
 from .stills import RGB, still_writers
-from .timeline import Timing, plan
+from .timeline import Timeline, Timing, plan
 
 FORMATS = {".mp4": "mp4", ".gif": "gif", ".json": "json"}
+Mask = np.ndarray[Any, np.dtype[np.bool_]]
 
 
 @dataclass(frozen=True)
@@ -64,8 +73,52 @@ def _mp4_plays(loop: int | None) -> int:
     return 1 if loop is None else loop
 
 
+def cell_centre_mask(geometry: Geometry) -> Mask:
+    """True at the centre pixel of every cell, cut or not, that lies in the image.
+
+    With m >= n the blur leaves that pixel at the cell's own grey (Section 2.2),
+    the grey the method depends on; the writers keep it.
+    """
+    m = geometry.square
+    x0, y0 = geometry.origin
+    xs = np.arange(geometry.columns) * m + x0 + m // 2
+    ys = np.arange(geometry.rows) * m + y0 + m // 2
+    mask = np.zeros((geometry.height, geometry.width), dtype=bool)
+    inside_x = xs[(xs >= 0) & (xs < geometry.width)]
+    inside_y = ys[(ys >= 0) & (ys < geometry.height)]
+    mask[np.ix_(inside_y, inside_x)] = True
+    return mask
+
+
+def crosshair_mask(geometry: Geometry, crosshair: Crosshair) -> Mask:
+    """True where the crosshair is drawn, found by drawing it on black and on white.
+
+    It is drawn on a small canvas around the centre (its reach, and a margin),
+    not on two whole images: at 4K that is the difference between a blink and a
+    third of a second.
+    """
+    reach = crosshair.hairline_length + crosshair.edge + 2
+    canvas = (2 * reach, 2 * reach, 3)
+    drawn = np.zeros(canvas[:2], dtype=bool)
+    for fill in (0, 255):
+        blank = np.full(canvas, fill, dtype=np.uint8)
+        drawn |= (draw_crosshair(blank, crosshair) != blank).any(axis=2)
+    # The canvas centre (reach, reach) lands on the image centre; cut to the image.
+    mask = np.zeros((geometry.height, geometry.width), dtype=bool)
+    cx, cy = geometry.centre
+    left, top = cx - reach, cy - reach
+    x0, y0 = max(left, 0), max(top, 0)
+    x1, y1 = min(left + canvas[1], geometry.width), min(top + canvas[0], geometry.height)
+    mask[y0:y1, x0:x1] = drawn[y0 - top : y1 - top, x0 - left : x1 - left]
+    return mask
+
+
 def export(settings: RenderSettings, request: VideoRequest) -> tuple[str, ...]:
-    """Render and write everything asked for; returns notes for the user (rounding)."""
+    """Render and write everything asked for; returns notes for the user (rounding, crf).
+
+    Everything that can fail before writing is done first: checks, rendering
+    and encoding (into memory). Only then are folders made and files written.
+    """
     if request.output is None and request.stills is None and request.sheet is None:
         message = "nothing to write: give -o OUT and/or --stills DIR (or --sheet SHEET.png)"
         raise InputError(message)
@@ -84,6 +137,7 @@ def export(settings: RenderSettings, request: VideoRequest) -> tuple[str, ...]:
         outputs[request.sheet] = sheet_writer(rendered, request.sheet_crop)
     if request.output is not None:
         images = sequence_images(rendered)
+        geometry, crosshair = settings.geometry, settings.crosshair
         extra: dict[str, Any] = {"order": timing.order, "format": fmt}
         if fmt == "gif":
             gif = gif_plan(planned.timeline, gif_loop)
@@ -93,10 +147,25 @@ def export(settings: RenderSettings, request: VideoRequest) -> tuple[str, ...]:
         else:
             extra["plays"] = timing.plays
         if fmt == "mp4":
+            probes = cell_centre_mask(geometry) & ~crosshair_mask(geometry, crosshair)
+            video = _encoded(request.output, images, planned.timeline, request.mp4, probes)
+            notes.extend(video.notes())
             extra.update(profile=request.mp4.profile, crf=request.mp4.crf)
-            outputs[request.output] = mp4_writer(images, planned.timeline, request.mp4)
+            if request.mp4.profile == "browser":
+                extra["crf_used"] = video.crfs
+            outputs[request.output] = mp4_writer(video)
         extra.update(request.extra)
         document = sequence_manifest(rendered, planned.timeline, extra)
         outputs[manifest_path(request.output)] = json_writer(document)
     write_all(outputs)
     return tuple(notes)
+
+
+def _encoded(
+    output: Path, images: Mapping[str, RGB], timeline: Timeline, options: Mp4Options, probes: Mask
+) -> Mp4Video:
+    """The sequence coded for `output`; an encoder failure names the output it was for."""
+    try:
+        return encode_video(images, timeline, options, probes)
+    except OutputError as error:
+        raise OutputError(f"{output}: {error}") from None

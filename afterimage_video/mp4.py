@@ -10,8 +10,12 @@ frame of the timeline, and every frame of a segment decodes to the same picture.
 Profiles:
 
 - ``browser`` (default): High profile, yuv420p, limited range, BT.709 matrix,
-  faststart; plays in browsers and QuickTime. Adaptive quantisation is off,
-  so flat cell centres keep their grey (within 2/255 after decoding).
+  faststart; plays in browsers and QuickTime. Adaptive quantisation is off, and
+  each image's keyframe is decoded and checked at the probe pixels the caller
+  names (the cell centres): where any decodes more than 2/255 from the image,
+  the image is coded again at a lower crf until none does (see
+  :func:`encode_still`), so the greys the method depends on survive at any
+  square size.
 - ``exact``: lossless RGB (libx264rgb, qp 0, High 4:4:4 Predictive): decoded
   pixels equal the stills, green hairline included. For analysis and archiving;
   browsers and QuickTime do not play it.
@@ -25,7 +29,7 @@ import subprocess
 import tempfile
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from fractions import Fraction
 from pathlib import Path
 from typing import IO, Any
@@ -53,6 +57,11 @@ PRESETS = (
     "placebo",
 )
 DEFAULT_CRF = 18.0
+# x264 codes crf below 1 losslessly, which needs High 4:4:4 Predictive, a profile browsers
+# do not play: 1 is the lowest crf of the browser profile (its greys are then within 2/255).
+LOWEST_BROWSER_CRF = 1.0
+CRF_STEP = 2.0  # how far each retry lowers the crf when a probe decodes too far off
+MAX_GREY_ERROR = 2.0  # /255, at every probe pixel after decoding (browser profile)
 # Encoder memory per pixel, measured at 3840 x 2160 with one thread (~300 MB);
 # encoders run side by side only while their sum stays under the budget.
 ENCODER_BYTES_PER_PIXEL = 36
@@ -72,6 +81,13 @@ class Mp4Options:
             raise InputError(message)
         if not 0 <= self.crf <= 51:
             message = f"crf {self.crf:g} is outside 0..51"
+            raise InputError(message)
+        if self.profile == "browser" and self.crf < LOWEST_BROWSER_CRF:
+            message = (
+                f"crf {self.crf:g}: the browser profile's lowest is {LOWEST_BROWSER_CRF:g}"
+                " (below it x264 codes losslessly, which browsers cannot play);"
+                " use --profile exact for lossless video"
+            )
             raise InputError(message)
         if self.preset not in PRESETS:
             message = f"x264 preset {self.preset!r} is not one of {', '.join(PRESETS)}"
@@ -109,7 +125,11 @@ def keyframe_interval(fps: int, options: Mp4Options) -> int:
 # matrix a player assumes; the sRGB transfer tag says the values mean what the stills' do.
 KR, KB = 0.2126, 0.0722
 YUV_BAND_ROWS = 64  # even, so that every band holds whole 2 x 2 chroma blocks
-COMMON_PARAMS = "bframes=0:repeat-headers=1:aud=1:threads=1:colorprim=bt709:transfer=iec61966-2-1"
+# stitchable: parameter sets that do not depend on the crf, so images coded at different
+# crfs (see encode_still) still share one SPS and PPS and so one MP4 track.
+COMMON_PARAMS = (
+    "bframes=0:stitchable=1:repeat-headers=1:aud=1:threads=1:colorprim=bt709:transfer=iec61966-2-1"
+)
 
 
 def encoder_arguments(options: Mp4Options, crop: tuple[int, int] = (0, 0)) -> list[str]:
@@ -244,7 +264,59 @@ def padded_yuv420p(image: RGB) -> bytes:
     return luma.tobytes() + chroma.tobytes()
 
 
-def encode_still(image: RGB, fps: int, options: Mp4Options) -> StillStream:
+Probes = np.ndarray[Any, np.dtype[np.bool_]]  # True at the pixels whose grey must survive
+
+
+@dataclass(frozen=True)
+class EncodedStill:
+    """One image's two pictures, and the crf they were coded at (None: lossless)."""
+
+    stream: StillStream
+    crf: float | None
+    grey_error: float  # the largest decoded deviation at the probes, in 1/255
+
+
+def crf_steps(asked: float) -> tuple[float, ...]:
+    """The crf asked for, then lower ones down to the browser profile's lowest."""
+    steps = [asked]
+    while steps[-1] - CRF_STEP > LOWEST_BROWSER_CRF:
+        steps.append(steps[-1] - CRF_STEP)
+    if steps[-1] > LOWEST_BROWSER_CRF:
+        steps.append(LOWEST_BROWSER_CRF)
+    return tuple(steps)
+
+
+def decoded_rgb_at(frame: bytes, size: tuple[int, int], ys: Any, xs: Any) -> Any:
+    """A decoded yuv420p frame at some pixels, as the exact (unrounded) RGB a player computes.
+
+    The inverse of :func:`to_yuv420p`: limited range, BT.709. A player rounds
+    these values one way or the other (ffmpeg's scaler gives floor or ceiling),
+    so a value within 2 of the image's grey decodes within 2 whichever way.
+    """
+    width, height = size
+    planes = np.frombuffer(frame, dtype=np.uint8)
+    luma = planes[: width * height].reshape(height, width)
+    chroma = planes[width * height :].reshape(2, height // 2, width // 2)
+    y = (luma[ys, xs].astype(np.float64) - 16) / 219
+    cb = (chroma[0][ys // 2, xs // 2].astype(np.float64) - 128) / 224
+    cr = (chroma[1][ys // 2, xs // 2].astype(np.float64) - 128) / 224
+    red = y + 2 * (1 - KR) * cr
+    blue = y + 2 * (1 - KB) * cb
+    green = (y - KR * red - KB * blue) / (1 - KR - KB)
+    return np.stack([red, green, blue], axis=-1) * 255
+
+
+def probe_error(frame: bytes, size: tuple[int, int], image: RGB, ys: Any, xs: Any) -> float:
+    """How far, in 1/255, a decoded frame of `size` strays from the image at the probes."""
+    if len(ys) == 0:
+        return 0.0
+    decoded = decoded_rgb_at(frame, size, ys, xs)
+    return float(np.abs(decoded - image[ys, xs]).max())
+
+
+def encode_still(
+    image: RGB, fps: int, options: Mp4Options, probes: Probes | None = None
+) -> EncodedStill:
     """An IDR picture of one image and a P picture that repeats it, parsed for copying.
 
     The P picture repeats its reference exactly only if it codes no residual,
@@ -252,18 +324,35 @@ def encode_still(image: RGB, fps: int, options: Mp4Options) -> StillStream:
     that at once; lossy coding is given the decoded IDR picture itself, whole
     macroblocks with their padding (see :func:`padded_yuv420p`), as the second
     frame's source (H.264 decoding is exact, so it is x264's reference).
+
+    That decoded picture also shows what every player will show. Where a probe
+    pixel decodes more than MAX_GREY_ERROR from the image (sharp blur bands
+    next to a cell centre cost bits: small squares at the default crf), the
+    keyframe is coded again at a lower crf, CRF_STEP at a time down to
+    LOWEST_BROWSER_CRF (not 0: see there); the crf used is returned, for the
+    manifest (``crf_used``) and a note to the user. The check reads only the
+    probe pixels of a picture decoded anyway, so it costs next to nothing when
+    the first crf passes.
     """
     height, width = image.shape[:2]
     if options.profile == "exact":
         rgb = np.ascontiguousarray(image).tobytes()
-        return still_stream(encode_frames(rgb * 2, "rgb24", (width, height), 2, fps, options))
+        stream = encode_frames(rgb * 2, "rgb24", (width, height), 2, fps, options)
+        return EncodedStill(still_stream(stream), None, 0.0)
+    ys, xs = np.nonzero(probes) if probes is not None else (np.zeros(0, int), np.zeros(0, int))
     right, bottom = macroblock_padding(width, height)
     size = (width + right, height + bottom)
     source = padded_yuv420p(image)
-    keyframe = encode_frames(source, "yuv420p", size, 1, fps, options, (right, bottom))
-    reference = decode_to_yuv420p(keyframe)
-    stream = encode_frames(source + reference, "yuv420p", size, 2, fps, options, (right, bottom))
-    return still_stream(stream)
+    for crf in crf_steps(options.crf):
+        attempt = replace(options, crf=crf)
+        keyframe = encode_frames(source, "yuv420p", size, 1, fps, attempt, (right, bottom))
+        reference = decode_to_yuv420p(keyframe)
+        error = probe_error(reference, size, image, ys, xs)
+        if error <= MAX_GREY_ERROR:
+            break
+    frames = source + reference
+    stream = encode_frames(frames, "yuv420p", size, 2, fps, attempt, (right, bottom))
+    return EncodedStill(still_stream(stream), crf, error)
 
 
 def check_repeats(streams: Sequence[StillStream]) -> None:
@@ -296,18 +385,72 @@ def encoder_slots(width: int, height: int, images: int) -> int:
 
 
 def encode_stills(
-    images: Mapping[str, RGB], fps: int, options: Mp4Options
-) -> dict[str, StillStream]:
+    images: Mapping[str, RGB], fps: int, options: Mp4Options, probes: Probes | None = None
+) -> dict[str, EncodedStill]:
     names = list(images)
     first = images[names[0]]
     slots = encoder_slots(first.shape[1], first.shape[0], len(names))
     with ThreadPoolExecutor(max_workers=slots) as pool:
-        streams = list(pool.map(lambda name: encode_still(images[name], fps, options), names))
+        futures = [pool.submit(encode_still, images[name], fps, options, probes) for name in names]
+        try:
+            encoded = [future.result() for future in futures]
+        except BaseException:
+            # Interrupted or failed: start no further image (those running finish).
+            for future in futures:
+                future.cancel()
+            raise
+    for name, still in zip(names, encoded, strict=True):
+        if still.grey_error > MAX_GREY_ERROR:
+            message = (
+                f"{name}: decoded greys stray {still.grey_error:.1f}/255 from the image even at"
+                f" crf {still.crf:g}; use --profile exact"
+            )
+            raise OutputError(message)
+    streams = [still.stream for still in encoded]
     if not same_parameter_sets(streams):
         message = "the encoder gave the images different parameter sets; cannot join them"
         raise OutputError(message)
     check_repeats(streams)
-    return dict(zip(names, streams, strict=True))
+    return dict(zip(names, encoded, strict=True))
+
+
+@dataclass(frozen=True)
+class Mp4Video:
+    """A sequence coded and checked, ready to be muxed: each image's stills, and the timeline."""
+
+    stills: Mapping[str, EncodedStill]
+    timeline: Timeline
+    options: Mp4Options
+
+    @property
+    def crfs(self) -> dict[str, float]:
+        """The crf each image was coded at (browser profile; empty for exact)."""
+        return {name: s.crf for name, s in self.stills.items() if s.crf is not None}
+
+    def notes(self) -> tuple[str, ...]:
+        """A line for every image coded at a lower crf than asked, and why."""
+        return tuple(
+            f"{name}: coded at crf {crf:g} instead of {self.options.crf:g}, so that every cell"
+            f" centre decodes within {MAX_GREY_ERROR:g}/255 of its grey"
+            for name, crf in self.crfs.items()
+            if crf != self.options.crf
+        )
+
+
+def encode_video(
+    images: Mapping[str, RGB],
+    timeline: Timeline,
+    options: Mp4Options,
+    probes: Probes | None = None,
+) -> Mp4Video:
+    """Code every image the timeline shows; `probes` marks pixels whose grey must survive."""
+    used = {name: images[name] for name in timeline.images}
+    first = next(iter(used.values()))
+    check_size(first.shape[1], first.shape[0], options)
+    if probes is not None and probes.shape != first.shape[:2]:
+        message = f"probe mask {probes.shape} does not match the images {first.shape[:2]}"
+        raise InputError(message)
+    return Mp4Video(encode_stills(used, timeline.fps, options, probes), timeline, options)
 
 
 def mux_command(path: Path, fps: int) -> list[str]:
@@ -342,14 +485,13 @@ def mux_command(path: Path, fps: int) -> list[str]:
     ]
 
 
-def _feed(
-    stdin: IO[bytes], streams: Mapping[str, StillStream], timeline: Timeline, longest: int
-) -> None:
+def _feed(stdin: IO[bytes], video: Mp4Video, longest: int) -> None:
+    streams = {name: still.stream for name, still in video.stills.items()}
     first = next(iter(streams.values()))
     stdin.write(annex_b([first.sps, first.pps]))
     repeats = {name: stream.repeats() for name, stream in streams.items()}
     chunks: dict[tuple[str, int], bytes] = {}
-    for segment in timeline.segments:
+    for segment in video.timeline.segments:
         for length in chunk_lengths(segment.frame_count, longest):
             key = (segment.image, length)
             if key not in chunks:
@@ -357,25 +499,18 @@ def _feed(
             stdin.write(chunks[key])
 
 
-def write_mp4(
-    path: Path, images: Mapping[str, RGB], timeline: Timeline, options: Mp4Options
-) -> None:
-    """Write the sequence to `path` (a temporary name: see atomic.write_all)."""
-    used = {name: images[name] for name in timeline.images}
-    first = next(iter(used.values()))
-    check_size(first.shape[1], first.shape[0], options)
-    streams = encode_stills(used, timeline.fps, options)
-    longest = keyframe_interval(timeline.fps, options)
+def mux_mp4(path: Path, video: Mp4Video) -> None:
+    """Write a coded sequence to `path` (a temporary name: see atomic.write_all)."""
+    fps = video.timeline.fps
+    longest = keyframe_interval(fps, video.options)
     with tempfile.TemporaryFile() as errors:
-        process = subprocess.Popen(
-            mux_command(path, timeline.fps), stdin=subprocess.PIPE, stderr=errors
-        )
+        process = subprocess.Popen(mux_command(path, fps), stdin=subprocess.PIPE, stderr=errors)
         try:
             stdin = process.stdin
             if stdin is None:  # cannot happen with stdin=PIPE; narrows the type
                 raise OutputError("ffmpeg has no input pipe")
             try:
-                _feed(stdin, streams, timeline, longest)
+                _feed(stdin, video, longest)
             finally:
                 stdin.close()
             status = process.wait()
@@ -392,10 +527,21 @@ def write_mp4(
             raise OutputError(message)
 
 
-def mp4_writer(
-    images: Mapping[str, RGB], timeline: Timeline, options: Mp4Options
-) -> Callable[[Path], None]:
+def write_mp4(
+    path: Path,
+    images: Mapping[str, RGB],
+    timeline: Timeline,
+    options: Mp4Options,
+    probes: Probes | None = None,
+) -> None:
+    """Code and write the sequence to `path` in one go."""
+    mux_mp4(path, encode_video(images, timeline, options, probes))
+
+
+def mp4_writer(video: Mp4Video) -> Callable[[Path], None]:
+    """A writer for :func:`afterimage_video.atomic.write_all`; the coding is done beforehand."""
+
     def write(path: Path) -> None:
-        write_mp4(path, images, timeline, options)
+        mux_mp4(path, video)
 
     return write

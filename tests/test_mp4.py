@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from fractions import Fraction
 from pathlib import Path
 
@@ -9,16 +10,20 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from PIL import Image
 from videotools import (
     away_from_crosshair,
     cell_centres,
     decode,
+    default_crosshair,
+    every_cell_centre,
     ffmpeg_info,
     keyframe_count,
     sequence_images,
 )
 
 from afterimage_video import h264, mp4
+from afterimage_video.cli import main
 from afterimage_video.errors import InputError, OutputError
 from afterimage_video.grid import Geometry
 from afterimage_video.mp4 import Mp4Options, chunk_lengths, write_mp4
@@ -185,7 +190,7 @@ def test_a_repeat_frame_that_changes_the_picture_is_caught() -> None:
     stream = h264.still_stream(mp4.encode_frames(frames, "yuv420p", (160, 120), 2, 10, options))
     with pytest.raises(OutputError, match="not an exact copy"):
         mp4.check_repeats([stream])
-    good = mp4.encode_still(images["bias"], 10, Mp4Options())
+    good = mp4.encode_still(images["bias"], 10, Mp4Options()).stream
     mp4.check_repeats([good])
 
 
@@ -203,10 +208,65 @@ def test_yuv_conversion_is_bt709_limited_range() -> None:
     assert cr.tolist() == [128, 26]
 
 
+def test_crf_steps_go_down_to_the_browser_profiles_lowest() -> None:
+    assert mp4.crf_steps(18) == (18, 16, 14, 12, 10, 8, 6, 4, 2, 1)
+    assert mp4.crf_steps(2.5) == (2.5, 1)
+    assert mp4.crf_steps(1) == (1,)
+
+
+def test_a_crf_below_1_is_refused_by_the_browser_profile_only() -> None:
+    # x264 codes crf < 1 losslessly, which the High profile cannot carry.
+    with pytest.raises(InputError, match=r"crf 0\.5: the browser profile.s lowest is 1"):
+        Mp4Options(crf=0.5)
+    assert Mp4Options(profile="exact", crf=0).crf == 0
+
+
+def test_decoded_rgb_inverts_the_yuv_conversion_within_rounding() -> None:
+    # Every grey, and pure green, back through the inverse: within half a luma step
+    # (255 / 219 / 2 = 0.58) for greys; the chroma's rounding adds a little for green.
+    image = np.zeros((2, 258, 3), dtype=np.uint8)
+    image[:, :256] = np.arange(256, dtype=np.uint8)[:, None]
+    image[:, 256:] = (0, 255, 0)
+    ys, xs = np.nonzero(np.ones((2, 258), dtype=bool))
+    decoded = mp4.decoded_rgb_at(mp4.to_yuv420p(image), (258, 2), ys, xs)
+    errors = np.abs(decoded - image[ys, xs])
+    assert errors[xs < 256].max() <= 255 / 219 / 2 + 1e-9
+    assert errors[xs >= 256].max() < 2
+
+
+@pytest.mark.parametrize("square", [13, 16])
+def test_every_cell_centre_of_every_frame_decodes_within_2_at_small_squares(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], square: int
+) -> None:
+    # With m = n = 13 (or m = 16) the blur bands crowd each centre: at x264's crf 18
+    # some decode 3 or 4 greys off; those images must be coded at a lower crf.
+    stills = tmp_path / "d"
+    out = stills / "v.mp4"
+    args = ["render", "--text", "hi", "--square", str(square), "--blur", "13", "--fps", "10"]
+    args += ["--bias-seconds", "1", "--trigger-seconds", "1", "--stills", str(stills)]
+    assert main([*args, "-o", str(out)]) == 0
+    _, frames = decode(out)
+    assert len(frames) == 20
+    probes = every_cell_centre(800, 600, square) & ~default_crosshair(800, 600)
+    assert probes.sum() > 1500
+    bias = np.asarray(Image.open(stills / "bias.png")).astype(int)
+    trigger = np.asarray(Image.open(stills / "trigger-1.png")).astype(int)
+    for index, frame in enumerate(frames):
+        still = bias if index < 10 else trigger
+        error = np.abs(frame[probes].astype(int) - still[probes]).max()
+        assert error <= 2, f"frame {index}: {error}/255 off"
+    crf_used = json.loads(out.with_suffix(".json").read_text())["crf_used"]
+    assert crf_used["trigger-1"] < 18
+    err = capsys.readouterr().err
+    assert f"trigger-1: coded at crf {crf_used['trigger-1']:g} instead of 18" in err
+
+
 def test_repeats_stay_exact_when_the_size_is_not_whole_macroblocks() -> None:
     # 600 rows are 37.5 macroblocks. Left to pad the frame itself, x264 would code the
     # difference between the keyframe's decoded padding and the P source's repeated edge
     # (at 10 fps and crf 18 for this image), and deblocking would carry it into row 599.
     settings = RenderSettings(targets=(TextTarget("hi"),), geometry=Geometry(800, 600, 13), blur=13)
     trigger = render(settings).trigger_images[0]
-    mp4.check_repeats([mp4.encode_still(trigger, 10, Mp4Options(crf=18))])
+    still = mp4.encode_still(trigger, 10, Mp4Options(crf=18))
+    assert still.crf == 18
+    mp4.check_repeats([still.stream])

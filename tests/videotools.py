@@ -86,6 +86,23 @@ def away_from_crosshair(geometry: Geometry, rows: Any, columns: Any) -> tuple[An
     return rows[keep_r], columns[keep_c]
 
 
+def default_crosshair(width: int, height: int) -> np.ndarray[Any, Any]:
+    """Section 2.1's crosshair as drawn by default: 40 px hairlines, 3 px black edges."""
+    cx, cy = width // 2, height // 2
+    drawn = np.zeros((height, width), dtype=bool)
+    drawn[max(cy - 3, 0) : cy + 4, max(cx - 23, 0) : cx + 23] = True
+    drawn[max(cy - 23, 0) : cy + 23, max(cx - 3, 0) : cx + 4] = True
+    return drawn
+
+
+def every_cell_centre(width: int, height: int, square: int) -> np.ndarray[Any, Any]:
+    """The centre pixel of every cell, cut cells too: a grid corner sits at the image centre."""
+    cx, cy = width // 2, height // 2
+    columns = (np.arange(width) - cx) % square == square // 2
+    rows = (np.arange(height) - cy) % square == square // 2
+    return rows[:, None] & columns[None, :]
+
+
 def build_block_font(path: Path) -> Path:
     """A TTF whose lowercase letters are solid blocks 3 units wide on a cap height of 5.
 
