@@ -6,8 +6,8 @@ them or none. The format follows the output's suffix: ``.mp4``, ``.gif``, or
 ``.json`` for the manifest alone.
 
 The writers know nothing of grids; this module does, and tells them, as
-masks, which pixels are cell centres (whose greys the MP4 keeps within 2/255)
-and which the crosshair covers.
+masks, which pixels are cell centres (whose greys the MP4 keeps within 2/255
+and the GIF exactly) and which the crosshair covers.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ import numpy as np
 
 from .atomic import Writer, write_all
 from .errors import InputError, OutputError
-from .gif import gif_plan, gif_writer
+from .gif import fit_images, gif_plan, gif_writer, merge_note
 from .grid import Geometry
 from .images import Crosshair, draw_crosshair
 from .manifest import json_writer, manifest_path, sequence_manifest
@@ -114,7 +114,7 @@ def crosshair_mask(geometry: Geometry, crosshair: Crosshair) -> Mask:
 
 
 def export(settings: RenderSettings, request: VideoRequest) -> tuple[str, ...]:
-    """Render and write everything asked for; returns notes for the user (rounding, crf).
+    """Render and write everything asked for; returns notes for the user (rounding, merges).
 
     Everything that can fail before writing is done first: checks, rendering
     and encoding (into memory). Only then are folders made and files written.
@@ -142,8 +142,12 @@ def export(settings: RenderSettings, request: VideoRequest) -> tuple[str, ...]:
         if fmt == "gif":
             gif = gif_plan(planned.timeline, gif_loop)
             notes.extend(gif.notes)
+            exact = cell_centre_mask(geometry) | crosshair_mask(geometry, crosshair)
+            fitted, merges = fit_images(images, exact)
+            notes.extend(merge_note(name, merge) for name, merge in merges.items())
             extra["loop"] = gif_loop
-            outputs[request.output] = gif_writer(images, gif)
+            extra["palette_merges"] = {n: m.manifest_entry() for n, m in merges.items()}
+            outputs[request.output] = gif_writer(fitted, gif)
         else:
             extra["plays"] = timing.plays
         if fmt == "mp4":

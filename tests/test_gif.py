@@ -2,17 +2,22 @@
 
 from __future__ import annotations
 
+import json
+import re
 from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
 import pytest
 from PIL import Image, ImageSequence
-from videotools import sequence_images
+from videotools import default_crosshair, every_cell_centre, sequence_images
 
+from afterimage_video.cli import main
 from afterimage_video.errors import InputError, OutputError
-from afterimage_video.gif import gif_plan, palette_image, write_gif
+from afterimage_video.export import cell_centre_mask, crosshair_mask
+from afterimage_video.gif import MAX_COLOURS, fit_palette, gif_plan, palette_image, write_gif
 from afterimage_video.grid import Geometry
+from afterimage_video.images import Crosshair
 from afterimage_video.timeline import Timing, plan
 
 GEOMETRY = Geometry(200, 150, 25)
@@ -98,3 +103,99 @@ def test_an_image_with_more_than_256_colours_is_refused() -> None:
     image[..., 1] = np.arange(400).reshape(20, 20) // 256
     with pytest.raises(OutputError, match="more than a GIF frame's 256"):
         palette_image(image)
+
+
+def test_the_exact_pixels_are_the_cell_centres_and_the_crosshair() -> None:
+    for geometry in (
+        Geometry(),
+        Geometry(802, 600, 13),
+        Geometry(200, 150, 16),
+        Geometry(30, 16, 5),
+    ):
+        width, height, square = geometry.width, geometry.height, geometry.square
+        assert np.array_equal(cell_centre_mask(geometry), every_cell_centre(width, height, square))
+        assert np.array_equal(
+            crosshair_mask(geometry, Crosshair()), default_crosshair(width, height)
+        )
+
+
+def grey_ramp_image() -> tuple[np.ndarray, np.ndarray]:
+    """Two rows of every grey 0..255 (g + 1 columns of grey g), green over the start of one.
+
+    257 colours; grey 1 is left on 2 pixels, grey 0 on 1 (kept exact), green on 5.
+    """
+    greys = np.concatenate([np.full(g + 1, g) for g in range(256)]).astype(np.uint8)
+    image = np.repeat(greys[None, :, None], 3, axis=2).repeat(2, axis=0)
+    image[1, :5] = (0, 255, 0)
+    exact = np.zeros(image.shape[:2], dtype=bool)
+    exact[1, :5] = True  # the green
+    exact[0, 0] = True  # grey 0, the least used
+    return image, exact
+
+
+def test_fitting_merges_the_least_used_free_grey_into_its_neighbour() -> None:
+    image, exact = grey_ramp_image()
+    fitted, merge = fit_palette(image, exact)
+    assert len(np.unique(fitted.reshape(-1, 3), axis=0)) == MAX_COLOURS
+    # Grey 0 must stay; grey 1, on 2 pixels in row 0, is the least used of the others.
+    assert merge.merged in (
+        (((1, 1, 1), (0, 0, 0)),),
+        (((1, 1, 1), (2, 2, 2)),),
+    )
+    changed = np.any(fitted != image, axis=2)
+    assert changed.sum() == merge.pixels == 2
+    assert np.all(image[changed] == 1)
+    assert np.abs(fitted.astype(int) - image).max() == merge.largest_change == 1
+    assert np.array_equal(fitted[exact], image[exact])
+
+
+def test_an_image_that_fits_is_left_as_it_is() -> None:
+    image, exact = grey_ramp_image()
+    image[1, :5] = 7  # no green: 256 greys
+    fitted, merge = fit_palette(image, exact)
+    assert fitted is image and merge.merged == () and merge.pixels == 0
+
+
+def test_an_f2_gif_keeps_cell_centres_and_crosshair_exact_and_says_what_changed(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Black blurred against white gives all 256 greys, and the crosshair adds green.
+    stills, out = tmp_path / "stills", tmp_path / "x.gif"
+    args = ["render", "--text", "hello", "--rules", "f2", "--stills", str(stills)]
+    assert main([*args, "-o", str(out)]) == 0
+    _, frames, _ = read_gif(out)
+    bias = np.asarray(Image.open(stills / "bias.png"))
+    trigger = np.asarray(Image.open(stills / "trigger-1.png"))
+    assert len(np.unique(trigger.reshape(-1, 3), axis=0)) > MAX_COLOURS
+    assert np.array_equal(frames[0], bias)
+    exact = every_cell_centre(800, 600, 25) | default_crosshair(800, 600)
+    assert np.array_equal(frames[1][exact], trigger[exact])
+    difference = np.abs(frames[1].astype(int) - trigger)
+    assert difference.max() == 1
+    changed = int(np.any(difference > 0, axis=2).sum())
+    err = capsys.readouterr().err
+    note = re.search(r"note: trigger-1: .* changing (\d+) pixels by at most 1/255", err)
+    assert note is not None and int(note.group(1)) == changed
+    assert "--profile exact MP4 or --blur 1 gives exact pixels" in err
+    merges = json.loads(out.with_suffix(".json").read_text())["palette_merges"]
+    assert list(merges) == ["trigger-1"] and merges["trigger-1"]["pixels"] == changed
+
+
+def test_a_gif_within_256_colours_is_exact_and_merges_nothing(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    stills, out = tmp_path / "stills", tmp_path / "x.gif"
+    assert main(["render", "--text", "hello", "--stills", str(stills), "-o", str(out)]) == 0
+    _, frames, _ = read_gif(out)
+    trigger = np.asarray(Image.open(stills / "trigger-1.png"))
+    assert 100 < len(np.unique(trigger.reshape(-1, 3), axis=0)) <= MAX_COLOURS
+    for frame, name in zip(frames, ("bias", "trigger-1"), strict=True):
+        assert np.array_equal(frame, np.asarray(Image.open(stills / f"{name}.png")))
+    assert "GIF frame holds" not in capsys.readouterr().err
+    assert json.loads(out.with_suffix(".json").read_text())["palette_merges"] == {}
+
+
+def test_the_f2_symbol_preset_writes_a_gif(tmp_path: Path) -> None:
+    out = tmp_path / "example.gif"
+    assert main(["render", "video-example-3-f2-symbol-pattern", "-o", str(out)]) == 0
+    assert Image.open(out).n_frames == 2
