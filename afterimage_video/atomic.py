@@ -2,7 +2,10 @@
 
 Every output is written to a temporary file beside its target and renamed over
 it only when all outputs of the run are complete, so a failed or interrupted
-run leaves no partial file and never clobbers an earlier good output.
+run leaves no partial file and never clobbers an earlier good output. Folders
+made for the outputs are removed again if the run fails (those it made, and
+only while empty), and every error names the output the user asked for, never
+the temporary file.
 """
 
 from __future__ import annotations
@@ -22,36 +25,85 @@ def temporary_path(target: Path) -> Path:
     return target.with_name(f".{target.stem}.partial-{os.getpid()}{target.suffix}")
 
 
-def _prepare_directory(directory: Path) -> None:
+def _make_folders(directory: Path) -> list[Path]:
+    """Make the folder and any missing parents; returns those made here, outermost first."""
+    missing: list[Path] = []
+    folder = directory
+    while not folder.exists() and folder != folder.parent:
+        missing.append(folder)
+        folder = folder.parent
+    made: list[Path] = []
     try:
-        directory.mkdir(parents=True, exist_ok=True)
+        for folder in reversed(missing):
+            try:
+                folder.mkdir()
+            except FileExistsError:  # made meanwhile by someone else: not ours to remove
+                continue
+            made.append(folder)
     except OSError as error:
+        _remove_empty(made)
         message = f"{directory}: cannot create output folder: {error.strerror}"
         raise OutputError(message) from None
     if not os.access(directory, os.W_OK):
+        _remove_empty(made)
         message = f"{directory}: output folder is not writable"
         raise OutputError(message)
+    return made
+
+
+def _remove_empty(folders: list[Path]) -> None:
+    """Remove folders, innermost first, where they are still empty."""
+    for folder in reversed(folders):
+        with contextlib.suppress(OSError):
+            folder.rmdir()
+
+
+def _naming_target(message: str, temporary: Path, target: Path) -> str:
+    """A writer's message about its temporary file, told of the target instead."""
+    message = message.replace(str(temporary), str(target)).replace(temporary.name, target.name)
+    return message if str(target) in message else f"{target}: {message}"
+
+
+def _cannot_write(error: OSError, target: Path) -> str:
+    # Whatever file the error names (the temporary one, or none, as for a full disk),
+    # the user knows only the target.
+    reason = error.strerror or str(error) or type(error).__name__
+    return f"{target}: cannot write: {reason}"
+
+
+def _write_one(write: Writer, temporary: Path, target: Path) -> None:
+    try:
+        write(temporary)
+    except OSError as error:
+        raise OutputError(_cannot_write(error, target)) from None
+    except OutputError as error:
+        raise OutputError(_naming_target(str(error), temporary, target)) from None
 
 
 def write_all(outputs: Mapping[Path, Writer]) -> None:
     """Run each writer on a temporary path, then move all results into place."""
-    for target in outputs:
-        if target.is_dir():
-            message = f"{target}: is a folder; give a file name"
-            raise OutputError(message)
-        _prepare_directory(target.parent)
+    made: list[Path] = []
     written: list[tuple[Path, Path]] = []
+    complete = False
     try:
+        for target in outputs:
+            if target.is_dir():
+                message = f"{target}: is a folder; give a file name"
+                raise OutputError(message)
+            made += _make_folders(target.parent)
         for target, write in outputs.items():
             temporary = temporary_path(target)
             written.append((temporary, target))
-            write(temporary)
+            _write_one(write, temporary, target)
         for temporary, target in written:
-            os.replace(temporary, target)
-    except OSError as error:
-        message = f"{error.filename or 'output'}: cannot write: {error.strerror}"
-        raise OutputError(message) from None
+            try:
+                os.replace(temporary, target)
+            except OSError as error:
+                raise OutputError(_cannot_write(error, target)) from None
+        complete = True
     finally:
         for temporary, _ in written:
             with contextlib.suppress(FileNotFoundError):
                 temporary.unlink()
+        if not complete:
+            _remove_empty(made)

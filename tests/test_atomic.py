@@ -1,0 +1,106 @@
+"""All-or-nothing writes: errors name the user's file, failed runs leave no folders."""
+
+from __future__ import annotations
+
+import errno
+import os
+from pathlib import Path
+
+import pytest
+
+from afterimage_video.atomic import temporary_path, write_all
+from afterimage_video.errors import OutputError
+
+
+def write_text(path: Path) -> None:
+    path.write_text("done")
+
+
+def disk_full(path: Path) -> None:
+    """What a full disk does to a writer: an OSError that names no file."""
+    path.write_text("half")
+    raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+
+def onto_dev_full(path: Path) -> None:
+    """A real write that fails for want of space: /dev/full refuses every byte."""
+    with open("/dev/full", "wb") as full:
+        full.write(b"x" * 100_000)
+        full.flush()
+
+
+def test_a_full_disk_is_reported_against_the_target(tmp_path: Path) -> None:
+    target = tmp_path / "clip.mp4"
+    for writer in (disk_full, onto_dev_full):
+        with pytest.raises(OutputError) as caught:
+            write_all({tmp_path / "first.json": write_text, target: writer})
+        assert str(caught.value) == f"{target}: cannot write: No space left on device"
+        assert sorted(tmp_path.iterdir()) == []
+
+
+def test_an_error_about_the_temporary_file_names_the_target(tmp_path: Path) -> None:
+    target = tmp_path / "clip.mp4"
+
+    def failing_writer(path: Path) -> None:
+        raise OutputError(f"{path}: ffmpeg failed while muxing: {path}: Invalid argument")
+
+    with pytest.raises(OutputError) as caught:
+        write_all({target: failing_writer})
+    assert str(caught.value) == (
+        f"{target}: ffmpeg failed while muxing: {target}: Invalid argument"
+    )
+
+
+def test_an_error_that_names_no_file_gets_the_target_in_front(tmp_path: Path) -> None:
+    target = tmp_path / "clip.mp4"
+
+    def failing_writer(path: Path) -> None:
+        raise OutputError("the encoder gave up")
+
+    with pytest.raises(OutputError, match=f"^{target}: the encoder gave up$"):
+        write_all({target: failing_writer})
+
+
+def test_an_unwritable_place_is_named_as_the_user_gave_it() -> None:
+    # /proc takes no new files; as root the folder looks writable, so the write itself fails.
+    target = Path("/proc/afterimage-test.png")
+    with pytest.raises(OutputError) as caught:
+        write_all({target: write_text})
+    message = str(caught.value)
+    assert "partial" not in message
+    if os.access("/proc", os.W_OK):
+        assert message.startswith(f"{target}: cannot write: ")
+    else:
+        assert message == "/proc: output folder is not writable"
+
+
+def test_a_failed_run_removes_the_folders_it_made_and_only_those(tmp_path: Path) -> None:
+    kept = tmp_path / "kept"
+    kept.mkdir()
+    shared = tmp_path / "shared"
+    outputs = {
+        tmp_path / "new" / "deep" / "a.png": write_text,
+        kept / "b.png": write_text,
+        shared / "c.png": write_text,
+        tmp_path / "other" / "d.png": disk_full,
+    }
+
+    def someone_else_writes_into_shared(path: Path) -> None:
+        (shared / "theirs.txt").write_text("not ours to remove")
+        write_text(path)
+
+    outputs[shared / "c.png"] = someone_else_writes_into_shared
+    with pytest.raises(OutputError):
+        write_all(outputs)
+    assert sorted(p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*")) == [
+        "kept",
+        "shared",
+        "shared/theirs.txt",
+    ]
+
+
+def test_a_successful_run_keeps_its_new_folders(tmp_path: Path) -> None:
+    target = tmp_path / "new" / "deep" / "a.png"
+    write_all({target: write_text})
+    assert target.read_text() == "done"
+    assert not temporary_path(target).exists()

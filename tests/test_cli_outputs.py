@@ -1,0 +1,78 @@
+"""`render`'s outputs when things go wrong: errors name the user's files, failed runs leave
+nothing behind (no files, no new folders)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import imageio_ffmpeg
+import pytest
+
+SHORT = ["--fps", "10", "--bias-seconds", "1", "--trigger-seconds", "1"]
+
+
+def failing_mux_ffmpeg(folder: Path) -> Path:
+    """An ffmpeg that encodes for real but cannot mux: it complains about its output file."""
+    real = imageio_ffmpeg.get_ffmpeg_exe()
+    script = folder / "ffmpeg"
+    script.write_text(
+        "#!/bin/sh\n"
+        "for last; do :; done\n"
+        'case " $* " in *" -movflags "*)'
+        ' echo "Error opening output $last: Read-only file system" >&2; exit 1;; esac\n'
+        f'exec "{real}" "$@"\n'
+    )
+    script.chmod(0o755)
+    return script
+
+
+def error_line(err: str) -> str:
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("afterimage-video: error: ")
+    return lines[0].removeprefix("afterimage-video: error: ")
+
+
+def every_path(folder: Path) -> list[str]:
+    return sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*"))
+
+
+def test_a_failed_mux_names_the_output_and_removes_the_new_folders(
+    run_cli, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("IMAGEIO_FFMPEG_EXE", str(failing_mux_ffmpeg(tmp_path)))
+    monkeypatch.chdir(tmp_path)
+    status, _, err = run_cli(
+        "render", "--text", "hi", *SHORT, "--stills", "newst", "-o", "newdir/deep/x.mp4"
+    )
+    assert status == 2
+    assert error_line(err) == (
+        "newdir/deep/x.mp4: ffmpeg failed while muxing:"
+        " Error opening output newdir/deep/x.mp4: Read-only file system"
+    )
+    assert every_path(tmp_path) == ["ffmpeg"]
+
+
+def test_a_still_that_cannot_be_written_is_named_not_its_temporary_file(run_cli) -> None:
+    status, _, err = run_cli("render", "--text", "hi", "--stills", "/proc")
+    assert status == 2
+    message = error_line(err)
+    assert "partial" not in message
+    if os.access("/proc", os.W_OK):  # root: the folder looks writable, the file is refused
+        assert message.startswith("/proc/bias.png: cannot write: ")
+    else:
+        assert message == "/proc: output folder is not writable"
+
+
+def test_a_size_the_browser_profile_refuses_makes_no_folders(
+    run_cli, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    status, _, err = run_cli(
+        "render", "--text", "hello", "--size", "802x601", "--stills", "newst",
+        "-o", "newdir/deep/x.mp4",
+    )  # fmt: skip
+    assert status == 2
+    assert "size 802x601: the browser MP4 profile needs an even width" in error_line(err)
+    assert every_path(tmp_path) == []
