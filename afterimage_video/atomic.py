@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import contextlib
 import os
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 
-from .errors import OutputError
+from .errors import InputError, OutputError
 
 Writer = Callable[[Path], None]
 
@@ -23,6 +23,21 @@ Writer = Callable[[Path], None]
 def temporary_path(target: Path) -> Path:
     """A hidden name beside the target that keeps its suffix (writers pick formats by it)."""
     return target.with_name(f".{target.stem}.partial-{os.getpid()}{target.suffix}")
+
+
+def check_distinct(named: Iterable[tuple[str, Path]]) -> None:
+    """Refuse two outputs, each given as (role, path), that would be one and the same file."""
+    seen: dict[Path, tuple[str, Path]] = {}
+    for role, path in named:
+        key = Path(os.path.realpath(path))
+        if key in seen:
+            first_role, first = seen[key]
+            message = (
+                f"{first} ({first_role}) and {path} ({role}) are the same file;"
+                " give them different names"
+            )
+            raise InputError(message)
+        seen[key] = (role, path)
 
 
 def _make_folders(directory: Path) -> list[Path]:
@@ -82,6 +97,7 @@ def _write_one(write: Writer, temporary: Path, target: Path) -> None:
 
 def write_all(outputs: Mapping[Path, Writer]) -> None:
     """Run each writer on a temporary path, then move all results into place."""
+    check_distinct(("output", target) for target in outputs)
     made: list[Path] = []
     written: list[tuple[Path, Path]] = []
     complete = False

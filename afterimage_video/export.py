@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from .atomic import Writer, write_all
+from .atomic import Writer, check_distinct, write_all
 from .errors import InputError, OutputError
 from .gif import fit_images, gif_plan, gif_writer, merge_note
 from .grid import Geometry
@@ -27,7 +27,7 @@ from .images import Crosshair, draw_crosshair
 from .manifest import json_writer, manifest_path, sequence_manifest
 from .mp4 import Mp4Options, Mp4Video, encode_video, mp4_writer
 from .pipeline import Rendered, RenderSettings, render
-from .sheets import sheet_writer
+from .sheets import check_sheet_path, sheet_writer
 from .stills import RGB, still_writers
 from .timeline import Timeline, Timing, plan
 
@@ -113,6 +113,22 @@ def crosshair_mask(geometry: Geometry, crosshair: Crosshair) -> Mask:
     return mask
 
 
+def _outputs_named(
+    request: VideoRequest, rendered: Rendered, fmt: str | None
+) -> list[tuple[str, Path]]:
+    """Every file the request writes, with what it is, to find two that clash."""
+    named: list[tuple[str, Path]] = []
+    if request.stills is not None:
+        named += [(f"still {name}", request.stills / name) for name in rendered.stills()]
+    if request.sheet is not None:
+        named.append(("sheet", request.sheet))
+    if request.output is not None:
+        if fmt != "json":
+            named.append((f"{fmt} video", request.output))
+        named.append(("manifest", manifest_path(request.output)))
+    return named
+
+
 def export(settings: RenderSettings, request: VideoRequest) -> tuple[str, ...]:
     """Render and write everything asked for; returns notes for the user (rounding, merges).
 
@@ -123,11 +139,14 @@ def export(settings: RenderSettings, request: VideoRequest) -> tuple[str, ...]:
         message = "nothing to write: give -o OUT and/or --stills DIR (or --sheet SHEET.png)"
         raise InputError(message)
     fmt = None if request.output is None else output_format(request.output)
+    if request.sheet is not None:
+        check_sheet_path(request.sheet)
     timing = request.timing
     if fmt in ("mp4", "json"):
         timing = replace(timing, plays=_mp4_plays(request.loop))
     gif_loop = 0 if request.loop is None else request.loop
     rendered = render(settings)
+    check_distinct(_outputs_named(request, rendered, fmt))
     planned = plan(timing, len(rendered.trigger_images))
     notes = list(planned.notes)
     outputs: dict[Path, Writer] = {}

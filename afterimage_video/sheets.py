@@ -142,6 +142,13 @@ def sheet_content(rendered: Rendered) -> SheetContent:
     )
 
 
+def check_sheet_path(path: Path) -> None:
+    """A sheet is PNG data, so its name must say .png (a .jpg name would mislead)."""
+    if path.suffix.lower() != ".png":
+        message = f"{path}: a contact sheet is written as .png, not {path.suffix or 'no suffix'!r}"
+        raise InputError(message)
+
+
 def sheet_writer(rendered: Rendered, crop: Sequence[int] | None = None) -> Callable[[Path], None]:
     """A writer for :func:`afterimage_video.atomic.write_all`, the sheet drawn beforehand."""
     size = None if crop is None else (int(crop[0]), int(crop[1]))

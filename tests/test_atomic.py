@@ -1,4 +1,4 @@
-"""All-or-nothing writes: errors name the user's file, failed runs leave no folders."""
+"""All-or-nothing writes: errors name the user's file, failed runs leave no folders, no clashes."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from afterimage_video.atomic import temporary_path, write_all
-from afterimage_video.errors import OutputError
+from afterimage_video.atomic import check_distinct, temporary_path, write_all
+from afterimage_video.errors import InputError, OutputError
 
 
 def write_text(path: Path) -> None:
@@ -104,3 +104,30 @@ def test_a_successful_run_keeps_its_new_folders(tmp_path: Path) -> None:
     write_all({target: write_text})
     assert target.read_text() == "done"
     assert not temporary_path(target).exists()
+
+
+def test_two_spellings_of_one_file_are_refused_before_anything_is_written(tmp_path: Path) -> None:
+    (tmp_path / "sub").mkdir()
+    first, second = tmp_path / "x.png", tmp_path / "sub" / ".." / "x.png"
+    with pytest.raises(InputError) as caught:
+        write_all({first: write_text, second: write_text})
+    assert str(caught.value) == (
+        f"{first} (output) and {second} (output) are the same file; give them different names"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["sub"]
+
+
+def test_roles_are_named_in_a_clash(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    named = [("still bias.png", Path("st/bias.png")), ("sheet", tmp_path / "st" / "bias.png")]
+    with pytest.raises(InputError) as caught:
+        check_distinct(named)
+    assert str(caught.value) == (
+        f"st/bias.png (still bias.png) and {tmp_path}/st/bias.png (sheet) are the same file;"
+        " give them different names"
+    )
+    link = tmp_path / "link.png"
+    link.symlink_to(tmp_path / "real.png")
+    with pytest.raises(InputError, match=r"real.png \(sheet\) and .*link.png \(manifest\)"):
+        check_distinct([("sheet", tmp_path / "real.png"), ("manifest", link)])
+    check_distinct([("sheet", tmp_path / "a.png"), ("manifest", tmp_path / "a.json")])

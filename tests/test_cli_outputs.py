@@ -1,5 +1,5 @@
 """`render`'s outputs when things go wrong: errors name the user's files, failed runs leave
-nothing behind (no files, no new folders)."""
+nothing behind (no files, no new folders), outputs that clash are refused."""
 
 from __future__ import annotations
 
@@ -75,4 +75,35 @@ def test_a_size_the_browser_profile_refuses_makes_no_folders(
     )  # fmt: skip
     assert status == 2
     assert "size 802x601: the browser MP4 profile needs an even width" in error_line(err)
+    assert every_path(tmp_path) == []
+
+
+@pytest.mark.parametrize(
+    ("argv", "complaint"),
+    [
+        (
+            ["--sheet", "st/bias.png", "--stills", "st"],
+            "st/bias.png (still bias.png) and st/bias.png (sheet) are the same file;"
+            " give them different names",
+        ),
+        (
+            ["--sheet", "st/../st/trigger-1.png", "--stills", "st", "-o", "v.gif"],
+            "st/trigger-1.png (still trigger-1.png) and st/../st/trigger-1.png (sheet)"
+            " are the same file; give them different names",
+        ),
+        (
+            ["--sheet", "v.json", "-o", "v.gif"],
+            "v.json: a contact sheet is written as .png, not '.json'",
+        ),
+        (["--sheet", "s.jpg"], "s.jpg: a contact sheet is written as .png, not '.jpg'"),
+        (["--sheet", "sheet"], "sheet: a contact sheet is written as .png, not 'no suffix'"),
+    ],
+)
+def test_outputs_that_clash_or_mislead_are_refused_and_nothing_is_written(
+    run_cli, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, argv: list[str], complaint: str
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    status, _, err = run_cli("render", "--text", "hello", *argv)
+    assert status == 2
+    assert error_line(err) == complaint
     assert every_path(tmp_path) == []
