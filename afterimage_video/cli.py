@@ -297,6 +297,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             run_rules(args)
     except AfterimageError as error:
         parser.exit(2, f"{PROG}: error: {error}\n")
+    except KeyboardInterrupt:  # Ctrl-C: the writers have cleaned up; no traceback
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
     return 0
 
 

@@ -1,9 +1,13 @@
 """`render`'s outputs when things go wrong: errors name the user's files, failed runs leave
-nothing behind (no files, no new folders), outputs that clash are refused."""
+nothing behind (no files, no new folders), outputs that clash are refused, Ctrl-C ends quietly."""
 
 from __future__ import annotations
 
 import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import imageio_ffmpeg
@@ -106,4 +110,35 @@ def test_outputs_that_clash_or_mislead_are_refused_and_nothing_is_written(
     status, _, err = run_cli("render", "--text", "hello", *argv)
     assert status == 2
     assert error_line(err) == complaint
+    assert every_path(tmp_path) == []
+
+
+def ffmpeg_children(pid: int) -> bool:
+    """Whether any thread of the process has started an ffmpeg child."""
+    for children in Path(f"/proc/{pid}/task").glob("*/children"):
+        for child in children.read_text().split():
+            try:
+                if "ffmpeg" in Path(f"/proc/{child}/cmdline").read_text():
+                    return True
+            except OSError:
+                continue
+    return False
+
+
+def test_ctrl_c_while_encoding_a_4k_video_ends_with_status_130_and_one_line(
+    tmp_path: Path,
+) -> None:
+    out = tmp_path / "new" / "clip.mp4"
+    command = [sys.executable, "-m", "afterimage_video", "render", "--text", "hi"]
+    command += ["--size", "3840x2160", "--square", "50", "-o", str(out)]
+    process = subprocess.Popen(command, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not ffmpeg_children(process.pid):
+        assert process.poll() is None, process.stderr.read() if process.stderr else ""
+        assert time.monotonic() < deadline
+        time.sleep(0.01)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130
+    assert err == "afterimage-video: interrupted\n"
     assert every_path(tmp_path) == []

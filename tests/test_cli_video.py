@@ -166,6 +166,10 @@ def test_an_interrupted_render_leaves_no_partial_file_and_the_old_output(
         assert time.monotonic() < deadline
         time.sleep(0.02)
     process.send_signal(signum)
-    assert process.wait(timeout=30) != 0
+    _, err = process.communicate(timeout=30)
+    # Ctrl-C: status 130 and one line; a terminated run: 128 + 15, quietly.
+    assert process.returncode == 128 + signum
+    expected = b"afterimage-video: interrupted\n" if signum == signal.SIGINT else b""
+    assert err == expected
     assert sorted(p.name for p in out_dir.iterdir()) == ["clip.mp4"]
     assert out.read_bytes() == b"earlier good output"
