@@ -8,8 +8,9 @@ Cells cut by the image border are kept: they carry a level like any other.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
+from . import limits
 from .errors import InputError
 
 
@@ -22,13 +23,13 @@ class Geometry:
     square: int = 25
 
     def __post_init__(self) -> None:
-        for label, value in (("width", self.width), ("height", self.height)):
-            if value < 16:
-                message = f"image {label} {value} is too small; it must be at least 16 px"
-                raise InputError(message)
-        if self.square < 1:
-            message = f"square size {self.square} must be at least 1 px"
+        problem = size_problem(self.width, self.height)
+        if problem is not None:
+            message = f"image size {problem}"
             raise InputError(message)
+        problem = square_problem(self.square, self.width, self.height)
+        if problem is not None:
+            raise InputError(problem)
 
     @property
     def centre(self) -> tuple[int, int]:
@@ -67,10 +68,39 @@ class Geometry:
         return self.rows, self.columns
 
 
-def parse_size(text: str) -> tuple[int, int]:
-    """'800x600' -> (800, 600)."""
+def size_problem(width: int, height: int) -> str | None:
+    """Why an image of this size cannot be made (16..8192 px a side); None if it can."""
+    for label, value in (("width", width), ("height", height)):
+        problem = replace(limits.SIDE, noun=label).problem(value)
+        if problem is not None:
+            return f"{width}x{height}: {problem}"
+    return None
+
+
+def square_problem(square: int, width: int, height: int) -> str | None:
+    """Why cells of `square` px cannot tile this image; None if they can."""
+    problem = limits.SQUARE.problem(square)
+    if problem is None and square > min(width, height):
+        problem = (
+            f"square size {square} px is larger than the image ({width}x{height} px): a square"
+            f" is at most its shorter side, {min(width, height)} px"
+        )
+    return problem
+
+
+def parse_size(text: str, what: str = "size") -> tuple[int, int]:
+    """'800x600' -> (800, 600); a side over 8192 px is refused here, before any use."""
     width, separator, height = text.lower().partition("x")
-    if not separator or not width.isdigit() or not height.isdigit():
-        message = f"size {text!r} is not of the form WIDTHxHEIGHT, e.g. 800x600"
+    sides = (("width", width), ("height", height))
+    if not separator or not all(side.isascii() and side.isdigit() for _, side in sides):
+        message = f"{what} {text!r} is not of the form WIDTHxHEIGHT, e.g. 800x600"
         raise InputError(message)
+    for label, side in sides:
+        if len(side) > limits.LONGEST_WHOLE or int(side) > limits.MAX_SIDE:
+            shown = side if len(side) <= limits.LONGEST_WHOLE else f"{side[:12]}..."
+            message = (
+                f"{what} {text[:40]}: {label} {shown} px is more than {limits.MAX_SIDE} px;"
+                f" images are at most {limits.MAX_SIDE} px a side"
+            )
+            raise InputError(message)
     return int(width), int(height)

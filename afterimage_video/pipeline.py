@@ -12,8 +12,10 @@ from typing import Any
 import numpy as np
 
 from .encode import encode_sequence
+from .errors import InputError
 from .grid import Geometry
 from .images import Crosshair, bias_image, check_blur, target_image, trigger_image
+from .limits import SEED
 from .naive_model import require_consistent
 from .properties import word_levels
 from .rules import BUILTIN_RULE_SETS, RuleSet
@@ -39,6 +41,13 @@ class RenderSettings:
     crosshair: Crosshair = field(default_factory=Crosshair)
     # A rule set whose pairs contradict the naive model of Section 2.3 is refused unless set.
     ignore_naive_model: bool = False
+
+    def __post_init__(self) -> None:
+        # numpy takes any non-negative seed; the bound keeps seeds 64-bit, as manifests store them.
+        problem = SEED.problem(self.seed)
+        if problem is not None:
+            message = f"seed {problem}"
+            raise InputError(message)
 
 
 @dataclass(frozen=True)

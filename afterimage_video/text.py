@@ -25,6 +25,7 @@ from fontTools.ttLib import TTFont, TTLibError
 from .errors import FitError, FontError
 from .fit import NO_OFFSET, Offset, box_origin
 from .grid import Geometry
+from .limits import letter_height_problem
 
 SUPERSAMPLING = 8
 DEFAULT_LETTER_HEIGHT = 10.0
@@ -106,8 +107,9 @@ def layout_word(
     if not word.strip():
         message = "text is empty; give a word with --text"
         raise FitError(message)
-    if letter_height <= 0:
-        message = f"letter height {letter_height} must be a positive number of cells"
+    problem = letter_height_problem(letter_height)
+    if problem is not None:
+        message = f"letter height {problem}"
         raise FitError(message)
     font = load_font(font_path)
     run = glyph_run(word, font, font_path)

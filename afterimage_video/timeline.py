@@ -16,13 +16,13 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from decimal import Decimal, InvalidOperation
 from fractions import Fraction
 
+from . import limits
 from .errors import InputError
+from .limits import MAX_FPS, MAX_PLAYS, MAX_TOTAL_SECONDS, MAX_TOTAL_TEXT, seconds_text, total_text
 
 DEFAULT_FPS = 30
-MAX_FPS = 240
 ORDERS = ("afterimage", "normal")
 
 SINGLE_BIAS_SECONDS = Fraction(20)
@@ -76,13 +76,14 @@ class Timing:
         if self.order not in ORDERS:
             message = f"order {self.order!r} is not one of {', '.join(ORDERS)}"
             raise InputError(message)
-        if isinstance(self.plays, bool) or not isinstance(self.plays, int) or self.plays < 1:
-            message = f"the sequence must play at least once, not {self.plays!r} times"
+        if limits.PLAYS.problem(self.plays) is not None or self.plays == 0:
+            message = f"the sequence must play 1..{MAX_PLAYS} times, not {self.plays!r}"
             raise InputError(message)
         durations = [self.bias_seconds, *(self.trigger_seconds or ())]
         for seconds in durations:
-            if seconds is not None and seconds <= 0:
-                message = f"duration {float(seconds):g} s must be more than 0 s"
+            problem = None if seconds is None else limits.seconds_problem(seconds)
+            if seconds is not None and problem is not None:
+                message = f"duration {seconds_text(seconds)} s {problem}"
                 raise InputError(message)
         if self.trigger_seconds is not None and not self.trigger_seconds:
             message = "trigger durations: give at least one number of seconds"
@@ -96,20 +97,16 @@ class Planned:
 
 
 def check_fps(fps: int) -> None:
-    if isinstance(fps, bool) or not isinstance(fps, int) or not 1 <= fps <= MAX_FPS:
+    if limits.FPS.problem(fps) is not None:
         message = f"frame rate {fps!r} must be a whole number of frames a second, 1..{MAX_FPS}"
         raise InputError(message)
 
 
 def parse_seconds(text: str, what: str = "duration") -> Fraction:
-    """'1.5' -> 3/2 exactly: decimal text, not binary floating point."""
-    try:
-        value = Fraction(Decimal(text.strip()))
-    except (InvalidOperation, ValueError):
-        message = f"{what} {text!r} is not a number of seconds, e.g. 20 or 1.5"
-        raise InputError(message) from None
-    if value <= 0:
-        message = f"{what} {text!r} must be more than 0 s"
+    """'1.5' -> 3/2 exactly: decimal text, not binary floating point; within the bounds."""
+    value = limits.parse_seconds(text)
+    if isinstance(value, str):
+        message = f"{what} {text!r} {value}"
         raise InputError(message)
     return value
 
@@ -136,7 +133,7 @@ def trigger_durations(given: Sequence[Fraction] | None, triggers: int) -> tuple[
         return tuple(given) * triggers
     if len(given) == 2 and triggers > 2:
         return (given[0],) * (triggers - 1) + (given[1],)
-    shown = ",".join(_seconds_text(s) for s in given)
+    shown = ",".join(seconds_text(s) for s in given)
     message = (
         f"trigger durations {shown}: {len(given)} values for {triggers} trigger images;"
         f" give 1 (all alike), {triggers} (one each) or, for 3 or more, 2 (the first"
@@ -171,7 +168,12 @@ def plan(timing: Timing, triggers: int) -> Planned:
         message = "a sequence needs at least one trigger image"
         raise InputError(message)
     bias = bias_duration(timing.bias_seconds, triggers)
-    shown = shown_order(bias, trigger_durations(timing.trigger_seconds, triggers), timing.order)
+    durations = trigger_durations(timing.trigger_seconds, triggers)
+    total = total_seconds(bias, durations, timing.plays)
+    if total > MAX_TOTAL_SECONDS:
+        message = f"the sequence lasts {total_text(total)}; {MAX_TOTAL_TEXT} at most"
+        raise InputError(message)
+    shown = shown_order(bias, durations, timing.order)
     shown = shown * timing.plays
     segments: list[Segment] = []
     notes: list[str] = []
@@ -182,20 +184,21 @@ def plan(timing: Timing, triggers: int) -> Planned:
         count = frame_at(elapsed, timing.fps) - first
         if count < 1:
             message = (
-                f"{image}: {_seconds_text(seconds)} s is less than one frame at"
-                f" {timing.fps} fps; make it at least {_seconds_text(Fraction(1, timing.fps))} s"
+                f"{image}: {seconds_text(seconds)} s is less than one frame at"
+                f" {timing.fps} fps; make it at least {seconds_text(Fraction(1, timing.fps))} s"
             )
             raise InputError(message)
         segments.append(Segment(image, first, count))
         exact = seconds * timing.fps
         if exact.denominator != 1 and len(segments) <= len(shown) // timing.plays:
             notes.append(
-                f"{image}: {_seconds_text(seconds)} s is {float(exact):g} frames at"
+                f"{image}: {seconds_text(seconds)} s is {float(exact):g} frames at"
                 f" {timing.fps} fps, not a whole number; it starts on frame {first} and"
                 f" lasts {count} frames ({float(Fraction(count, timing.fps)):g} s)"
             )
     return Planned(Timeline(timing.fps, tuple(segments)), tuple(notes))
 
 
-def _seconds_text(seconds: Fraction) -> str:
-    return f"{float(seconds):g}"
+def total_seconds(bias: Fraction, triggers: Sequence[Fraction], plays: int) -> Fraction:
+    """How long a whole output lasts: its plays of the bias and every trigger."""
+    return (bias + sum(triggers, Fraction(0))) * plays

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+from dataclasses import replace
 from fractions import Fraction
 
 import pytest
@@ -119,3 +121,26 @@ def test_a_segment_shorter_than_a_frame_is_refused() -> None:
 def test_the_wrong_number_of_trigger_durations_is_refused() -> None:
     with pytest.raises(InputError, match="3 values for 2 trigger images"):
         plan(Timing(trigger_seconds=(Fraction(1),) * 3), 2)
+
+
+@pytest.mark.parametrize(
+    ("keywords", "words"),
+    [
+        ({"bias_seconds": Fraction(3601)}, "more than 3600 s (1 hour)"),
+        ({"trigger_seconds": (Fraction(1, 1000),)}, "shorter than one frame"),
+        ({"plays": 0}, "play 1..65536 times, not 0"),
+        ({"plays": 65537}, "play 1..65536 times, not 65537"),
+    ],
+)
+def test_timings_out_of_bounds_are_refused_whoever_makes_them(
+    keywords: dict[str, object], words: str
+) -> None:
+    with pytest.raises(InputError, match=re.escape(words)):
+        Timing(**keywords)  # type: ignore[arg-type]
+
+
+def test_a_plan_longer_than_24_hours_is_refused_before_any_segment_is_made() -> None:
+    timing = Timing(bias_seconds=Fraction(3600), trigger_seconds=(Fraction(3600),), plays=13)
+    with pytest.raises(InputError, match=r"lasts 93600 s \(26 hours\); 24 hours at most"):
+        plan(timing, 1)
+    assert plan(replace(timing, plays=12), 1).timeline.seconds == 24 * 3600
