@@ -116,6 +116,21 @@ def parse_seconds_list(text: str, what: str = "trigger duration") -> tuple[Fract
     return tuple(parse_seconds(part, what) for part in text.split(","))
 
 
+def trigger_count_problem(given: int, triggers: int) -> str | None:
+    """Why `given` trigger durations cannot time `triggers` trigger images; None if they can."""
+    if given == triggers or given == 1 or (given == 2 and triggers > 2):
+        return None
+    values = "1 value" if given == 1 else f"{given} values"
+    images = "1 trigger image" if triggers == 1 else f"{triggers} trigger images"
+    if triggers == 1:
+        right = "give one value"
+    elif triggers == 2:
+        right = "give one value (both alike) or two (one each)"
+    else:
+        right = f"give 1 (all alike), {triggers} (one each) or 2 (the first ones, the last)"
+    return f"{values} for {images}; {right}"
+
+
 def trigger_durations(given: Sequence[Fraction] | None, triggers: int) -> tuple[Fraction, ...]:
     """One duration per trigger.
 
@@ -134,11 +149,7 @@ def trigger_durations(given: Sequence[Fraction] | None, triggers: int) -> tuple[
     if len(given) == 2 and triggers > 2:
         return (given[0],) * (triggers - 1) + (given[1],)
     shown = ",".join(seconds_text(s) for s in given)
-    message = (
-        f"trigger durations {shown}: {len(given)} values for {triggers} trigger images;"
-        f" give 1 (all alike), {triggers} (one each) or, for 3 or more, 2 (the first"
-        " ones, the last)"
-    )
+    message = f"trigger durations {shown}: {trigger_count_problem(len(given), triggers)}"
     raise InputError(message)
 
 

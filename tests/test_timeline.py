@@ -124,6 +124,27 @@ def test_the_wrong_number_of_trigger_durations_is_refused() -> None:
 
 
 @pytest.mark.parametrize(
+    ("given", "triggers", "words"),
+    [
+        (2, 1, "1.5,5: 2 values for 1 trigger image; give one value"),
+        (3, 1, "1.5,5,5: 3 values for 1 trigger image; give one value"),
+        (3, 2, "1.5,5,5: 3 values for 2 trigger images; give one value (both alike) or two"),
+        (4, 3, "4 values for 3 trigger images; give 1 (all alike), 3 (one each) or 2 (the first"),
+        (3, 5, "3 values for 5 trigger images; give 1 (all alike), 5 (one each) or 2"),
+    ],
+)
+def test_the_wrong_number_of_trigger_durations_is_worded_for_the_case(
+    given: int, triggers: int, words: str
+) -> None:
+    durations = (Fraction(3, 2), *(Fraction(5),) * (given - 1))
+    with pytest.raises(InputError) as caught:
+        plan(Timing(trigger_seconds=durations), triggers)
+    assert words in str(caught.value)
+    if triggers < 3:
+        assert "3 or more" not in str(caught.value) and "first ones" not in str(caught.value)
+
+
+@pytest.mark.parametrize(
     ("keywords", "words"),
     [
         ({"bias_seconds": Fraction(3601)}, "more than 3600 s (1 hour)"),
