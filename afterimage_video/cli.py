@@ -10,21 +10,24 @@ import argparse
 import os
 import signal
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import Any, NoReturn
 
+from . import limits
 from .atomic import write_all
 from .errors import AfterimageError, InputError
-from .export import export
-from .grid import parse_size
+from .export import FORMATS, export
+from .grid import parse_size, size_problem
 from .manifest import package_version, to_json
 from .mp4 import DEFAULT_CRF, PROFILES
 from .naive_model import check
 from .pipeline import DEFAULT_BLUR, DEFAULT_SEED
 from .presets import (
     SequenceOptions,
+    Sources,
+    check_sequence,
     find_preset,
     load_preset,
     overlay,
@@ -36,7 +39,7 @@ from .presets import (
 )
 from .rules import BUILTIN_RULE_SETS, resolve_rule_set
 from .rules_report import list_text, report_document, report_text
-from .target_options import add_target_options, targets_from_options
+from .target_options import add_target_options, parse_letter_height, targets_from_options
 from .text import DEFAULT_LETTER_HEIGHT
 from .timeline import ORDERS, parse_seconds, parse_seconds_list
 
@@ -137,18 +140,56 @@ def _progress(line: str) -> None:
     print(line, file=sys.stderr, flush=True)
 
 
+def bounded(bound: limits.WholeRange) -> Callable[[str], int]:
+    """An argparse type: a whole number within `bound`, or an error naming the option."""
+
+    def parse(text: str) -> int:
+        value = bound.parse(text)
+        if isinstance(value, str):
+            raise argparse.ArgumentTypeError(value)
+        return value
+
+    return parse
+
+
+def parse_crf(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        message = f"crf {text!r} is not a number"
+        raise argparse.ArgumentTypeError(message) from None
+    problem = limits.crf_problem(value)
+    if problem is not None:
+        raise argparse.ArgumentTypeError(problem)
+    return value
+
+
 def _add_render(render_parser: argparse.ArgumentParser) -> None:
     add_target_options(render_parser)
     add = render_parser.add_argument
     add("--rules", metavar="f1..f6|RULES.toml", help="rule set (default f6)")
-    add("--seed", type=int, help=f"seed of the random pair choice (default {DEFAULT_SEED})")
-    add("--square", type=int, metavar="M", help="cell size m in px (default 25)")
-    add("--blur", type=int, metavar="N", help=f"trigger box blur n (default {DEFAULT_BLUR})")
-    add("--size", metavar="WxH", help="image size (default 800x600)")
+    add(
+        "--seed",
+        type=bounded(limits.SEED),
+        help=f"seed of the random pair choice, 0..2**63-1 (default {DEFAULT_SEED})",
+    )
+    add(
+        "--square",
+        type=bounded(limits.SQUARE),
+        metavar="M",
+        help="cell size m in px, at most the image's shorter side (default 25)",
+    )
+    add(
+        "--blur",
+        type=bounded(limits.BLUR),
+        metavar="N",
+        help=f"trigger box blur n, 1..m (default {DEFAULT_BLUR})",
+    )
+    add("--size", metavar="WxH", help="image size, 16..8192 px a side (default 800x600)")
     add("--font", type=Path, metavar="FILE", help="a TTF/OTF font instead of the grid font")
     add(
         "--letter-height",
-        type=float,
+        type=parse_letter_height,
         default=DEFAULT_LETTER_HEIGHT,
         metavar="CELLS",
         help="capital height in cells (default 10: the grid font's natural size)",
@@ -174,11 +215,16 @@ def _add_video_options(render_parser: argparse.ArgumentParser) -> None:
         metavar="PRESET.toml",
         help="a preset file or the name of a packaged preset (presets list); options override it",
     )
-    add("--fps", type=int, metavar="F", help="frames a second (default 30; 24, 25, 50, 60 ...)")
+    add(
+        "--fps",
+        type=bounded(limits.FPS),
+        metavar="F",
+        help="frames a second, 1..240 (default 30; 24, 25, 50, 60 ...)",
+    )
     add(
         "--bias-seconds",
         metavar="S",
-        help="bias duration (default 20 s; 30 s with several triggers)",
+        help="bias duration, at most 1 hour (default 20 s; 30 s with several triggers)",
     )
     add(
         "--trigger-seconds",
@@ -199,13 +245,44 @@ def _add_video_options(render_parser: argparse.ArgumentParser) -> None:
             " for analysis, not for browsers or QuickTime, which cannot play it"
         ),
     )
-    add("--crf", type=float, help=f"MP4 quality of the browser profile (default {DEFAULT_CRF:g})")
+    add(
+        "--crf",
+        type=parse_crf,
+        help=f"MP4 quality of the browser profile, 0..51 (default {DEFAULT_CRF:g})",
+    )
     add(
         "--loop",
-        type=int,
+        type=bounded(limits.PLAYS),
         metavar="N",
-        help="times to play: GIF 0 = forever (default); MP4: the sequence N times (default 1)",
+        help="times to play, at most 65536: GIF 0 = forever (default); MP4: the sequence N"
+        " times (default 1), 24 hours at most in all",
     )
+
+
+# The option that sets each of SequenceOptions' fields, to name it in messages.
+FLAGS = {
+    "rules": "--rules",
+    "seed": "--seed",
+    "size": "--size",
+    "square": "--square",
+    "blur": "--blur",
+    "fps": "--fps",
+    "bias_seconds": "--bias-seconds",
+    "trigger_seconds": "--trigger-seconds",
+    "order": "--order",
+    "profile": "--profile",
+    "crf": "--crf",
+    "loop": "--loop",
+}
+
+
+def _size(text: str) -> tuple[int, int]:
+    width, height = parse_size(text, "--size")
+    problem = size_problem(width, height)
+    if problem is not None:
+        message = f"--size {problem}"
+        raise InputError(message)
+    return width, height
 
 
 def options_from_args(args: argparse.Namespace) -> SequenceOptions:
@@ -215,7 +292,7 @@ def options_from_args(args: argparse.Namespace) -> SequenceOptions:
         targets=targets or None,
         rules=None if args.rules is None else resolve_rule_set(args.rules),
         seed=args.seed,
-        size=None if args.size is None else parse_size(args.size),
+        size=None if args.size is None else _size(args.size),
         square=args.square,
         blur=args.blur,
         fps=args.fps,
@@ -233,10 +310,15 @@ def options_from_args(args: argparse.Namespace) -> SequenceOptions:
 
 
 def combined_options(args: argparse.Namespace) -> SequenceOptions:
+    """The preset's options (if one is named) overridden by those given, checked together."""
     given = options_from_args(args)
-    if args.preset is None:
-        return given
-    return overlay(load_preset(find_preset(args.preset)).options, given)
+    preset = None if args.preset is None else load_preset(find_preset(args.preset))
+    options = given if preset is None else overlay(preset.options, given)
+    named = {} if preset is None else dict(Sources.of_preset(preset.path, preset.options).named)
+    named.update({name: flag for name, flag in FLAGS.items() if getattr(given, name) is not None})
+    fmt = None if args.output is None else FORMATS.get(args.output.suffix.lower())
+    check_sequence(options, fmt, Sources(named))
+    return options
 
 
 def run_render(args: argparse.Namespace) -> None:
@@ -259,7 +341,7 @@ def _sheet_crop(args: argparse.Namespace) -> tuple[int, int] | None:
     if args.sheet is None:
         message = "--sheet-crop needs --sheet SHEET.png"
         raise InputError(message)
-    return parse_size(args.sheet_crop)
+    return parse_size(args.sheet_crop, "--sheet-crop")
 
 
 def run_rules(args: argparse.Namespace) -> None:

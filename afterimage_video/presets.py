@@ -17,23 +17,32 @@ override the preset's values (see :func:`overlay`).
 
 from __future__ import annotations
 
-from collections.abc import Iterable
-from dataclasses import dataclass, fields
-from decimal import Decimal
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field, fields, replace
 from fractions import Fraction
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from . import limits
 from .errors import InputError
 from .export import VideoRequest
-from .grid import Geometry, parse_size
+from .gif import MAX_CENTISECONDS
+from .grid import Geometry, parse_size, size_problem, square_problem
+from .limits import WholeRange, seconds_text, total_text
 from .mp4 import DEFAULT_CRF, Mp4Options
 from .pipeline import DEFAULT_BLUR, DEFAULT_SEED, RenderSettings
 from .rules import BUILTIN_RULE_SETS, RuleSet, load_rule_set_file
 from .sourcefile import read_toml
-from .target import TargetSpec, target_from_entry
-from .timeline import DEFAULT_FPS, Timing
+from .target import (
+    ImageTarget,
+    PatternTarget,
+    SvgTarget,
+    TargetSpec,
+    TextTarget,
+    target_from_entry,
+)
+from .timeline import DEFAULT_FPS, Timing, bias_duration, trigger_count_problem, trigger_durations
 
 DEFAULT_SQUARE = 25
 DEFAULT_SIZE = (800, 600)
@@ -67,6 +76,99 @@ def overlay(base: SequenceOptions, top: SequenceOptions) -> SequenceOptions:
         for f in fields(SequenceOptions)
     }
     return SequenceOptions(**chosen)
+
+
+@dataclass(frozen=True)
+class Sources:
+    """Where each option's value came from, to name it in a message: an option or a key."""
+
+    # field name -> "--seed" or "x.toml: key 'seed'"; a field not here has its default
+    named: Mapping[str, str] = field(default_factory=dict)
+
+    def __call__(self, name: str) -> str:
+        return self.named.get(name, f"the default {name.replace('_', ' ')}")
+
+    @staticmethod
+    def of_preset(path: Path, options: SequenceOptions) -> Sources:
+        given = [f.name for f in fields(SequenceOptions) if getattr(options, f.name) is not None]
+        return Sources({name: f"{path}: key {name!r}" for name in given})
+
+    def given(self, *names: str) -> str:
+        """The sources of those of `names` that were given, e.g. '--loop, x.toml: key 'fps''."""
+        return ", ".join(self.named[name] for name in names if name in self.named)
+
+
+def check_sequence(options: SequenceOptions, fmt: str | None, sources: Sources) -> None:
+    """Bounds that tie several values together, naming where each came from.
+
+    Each value alone is checked where it is read (limits.py); here the square
+    within the image, the blur within the square, the trigger durations for the
+    number of targets, every duration at least one frame (and within a GIF
+    frame's longest delay), the plays for the format (`fmt`: "mp4", "gif",
+    "json", or None when no sequence is written) and the whole output within
+    24 hours.
+    """
+    width, height = options.size or DEFAULT_SIZE
+    square = _default(options.square, DEFAULT_SQUARE)
+    blur = _default(options.blur, DEFAULT_BLUR)
+    problem = square_problem(square, width, height)
+    if problem is not None:
+        message = f"{sources('square')}: {problem} ({sources('size')})"
+        raise InputError(message)
+    if blur > square:
+        message = (
+            f"{sources('blur')}: blur {blur} is larger than square {square} ({sources('square')}):"
+            " Section 2.2 needs m >= n, or the cell centres lose their grey;"
+            f" give a blur of at most {square}"
+        )
+        raise InputError(message)
+    if options.targets and fmt is not None:
+        _check_timing(options, len(options.targets), fmt, sources)
+
+
+def _check_timing(options: SequenceOptions, triggers: int, fmt: str, sources: Sources) -> None:
+    given = options.trigger_seconds
+    if given is not None:
+        problem = trigger_count_problem(len(given), triggers)
+        if problem is not None:
+            shown = ",".join(seconds_text(s) for s in given)
+            message = f"{sources('trigger_seconds')}: trigger durations {shown}: {problem}"
+            raise InputError(message)
+    bias = bias_duration(options.bias_seconds, triggers)
+    durations = trigger_durations(given, triggers)
+    fps = _default(options.fps, DEFAULT_FPS)
+    for key, seconds in [("bias_seconds", bias), *(("trigger_seconds", t) for t in durations)]:
+        if seconds * fps < 1:
+            message = (
+                f"{sources(key)}: {seconds_text(seconds)} s is less than one frame at {fps} fps"
+                f" ({sources('fps')}); make it at least {seconds_text(Fraction(1, fps))} s"
+            )
+            raise InputError(message)
+        if fmt == "gif" and seconds * 100 > MAX_CENTISECONDS:
+            message = (
+                f"{sources(key)}: {seconds_text(seconds)} s is longer than a GIF frame can last"
+                f" ({MAX_CENTISECONDS / 100:g} s); write MP4 or give a shorter duration"
+            )
+            raise InputError(message)
+    plays = 1
+    if fmt != "gif":
+        if options.loop == 0:
+            message = (
+                f"{sources('loop')}: an MP4 cannot loop forever by itself: give the number"
+                f" of times to play it, 1..{limits.MAX_PLAYS} (0, forever, is for GIF)"
+            )
+            raise InputError(message)
+        plays = 1 if options.loop is None else options.loop
+    once = bias + sum(durations, Fraction(0))
+    if once * plays > limits.MAX_TOTAL_SECONDS:
+        named = sources.given("bias_seconds", "trigger_seconds", "loop")
+        played = f"{plays} plays of {seconds_text(once)} s" if plays > 1 else "the sequence"
+        message = (
+            f"{named or 'the durations'}: {played} would last {total_text(once * plays)};"
+            f" an output lasts {limits.MAX_TOTAL_TEXT} at most: give fewer plays or shorter"
+            " durations"
+        )
+        raise InputError(message)
 
 
 def _default(value: int | None, default: int) -> int:
@@ -127,17 +229,19 @@ def _fail(path: Path, key: str, what: str) -> InputError:
     return InputError(f"{path}: key {key!r}: {what}")
 
 
-def _int(document: dict[str, Any], key: str, path: Path) -> int | None:
+def _int(document: dict[str, Any], key: str, path: Path, bound: WholeRange) -> int | None:
     value = document.get(key)
-    if value is not None and (isinstance(value, bool) or not isinstance(value, int)):
-        raise _fail(path, key, f"{value!r} is not a whole number")
+    problem = None if value is None else bound.problem(value)
+    if problem is not None:
+        raise _fail(path, key, problem)
     return value
 
 
 def _seconds(value: Any, path: Path, key: str) -> Fraction:
-    if isinstance(value, bool) or not isinstance(value, int | float) or value <= 0:
-        raise _fail(path, key, f"{value!r} is not a positive number of seconds")
-    return Fraction(Decimal(str(value)))
+    seconds = limits.number_seconds(value)
+    if isinstance(seconds, str):
+        raise _fail(path, key, f"{value!r} {seconds}")
+    return seconds
 
 
 def _choice(document: dict[str, Any], key: str, path: Path, allowed: Iterable[str]) -> str | None:
@@ -153,16 +257,21 @@ def _size(value: Any, path: Path) -> tuple[int, int] | None:
         return None
     if isinstance(value, str):
         try:
-            return parse_size(value)
+            width, height = parse_size(value)
         except InputError as error:
             raise _fail(path, "size", str(error)) from None
-    if (
+    elif (
         isinstance(value, list)
         and len(value) == 2
         and all(isinstance(v, int) and not isinstance(v, bool) for v in value)
     ):
-        return value[0], value[1]
-    raise _fail(path, "size", f"{value!r} is neither 'WxH' nor [width, height]")
+        width, height = value
+    else:
+        raise _fail(path, "size", f"{value!r} is neither 'WxH' nor [width, height]")
+    problem = size_problem(width, height)
+    if problem is not None:
+        raise _fail(path, "size", f"image size {problem}")
+    return width, height
 
 
 def _rules(value: Any, path: Path) -> tuple[RuleSet | None, Path | None]:
@@ -179,10 +288,29 @@ def _rules(value: Any, path: Path) -> tuple[RuleSet | None, Path | None]:
 def _targets(value: Any, path: Path) -> tuple[TargetSpec, ...]:
     if not isinstance(value, list) or not value or not all(isinstance(v, dict) for v in value):
         raise _fail(path, "targets", 'give a list of target tables, e.g. [{ text = "hello" }]')
-    return tuple(
-        target_from_entry(entry, f"{path}: targets[{index}]", path.parent)
-        for index, entry in enumerate(value, 1)
-    )
+    targets = []
+    for index, entry in enumerate(value, 1):
+        where = f"{path}: targets[{index}]"
+        spec = target_from_entry(entry, where, path.parent)
+        _check_target_numbers(spec, where)
+        targets.append(spec)
+    return tuple(targets)
+
+
+def _check_target_numbers(spec: TargetSpec, where: str) -> None:
+    """The bounds of limits.py on a target table's numbers, naming the table and key."""
+    problem = None
+    if isinstance(spec, TextTarget):
+        key, problem = "letter_height", limits.letter_height_problem(spec.letter_height)
+    elif isinstance(spec, SvgTarget | ImageTarget) and spec.fit is not None:
+        key, problem = "fit", replace(limits.CELLS, noun="fit").problem(spec.fit)
+    elif isinstance(spec, PatternTarget):
+        if spec.symbol is not None:
+            _check_target_numbers(spec.symbol, f"{where}: symbol")
+        key, problem = "period", replace(limits.CELLS, noun="period").problem(spec.period)
+    if problem is not None:
+        message = f"{where}: {key!r}: {problem}"
+        raise InputError(message)
 
 
 def _trigger_seconds(value: Any, path: Path) -> tuple[Fraction, ...] | None:
@@ -197,8 +325,9 @@ def _trigger_seconds(value: Any, path: Path) -> tuple[Fraction, ...] | None:
 def _crf(value: Any, path: Path) -> float | None:
     if value is None:
         return None
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise _fail(path, "crf", f"{value!r} is not a number")
+    problem = limits.crf_problem(value)
+    if problem is not None:
+        raise _fail(path, "crf", problem)
     return float(value)
 
 
@@ -226,20 +355,22 @@ def load_preset(path: Path) -> Preset:
     options = SequenceOptions(
         targets=_targets(document.get("targets"), path),
         rules=rules,
-        seed=_int(document, "seed", path),
+        seed=_int(document, "seed", path, limits.SEED),
         size=_size(document.get("size"), path),
-        square=_int(document, "square", path),
-        blur=_int(document, "blur", path),
-        fps=_int(document, "fps", path),
+        square=_int(document, "square", path, limits.SQUARE),
+        blur=_int(document, "blur", path, limits.BLUR),
+        fps=_int(document, "fps", path, limits.FPS),
         bias_seconds=None if bias is None else _seconds(bias, path, "bias_seconds"),
         trigger_seconds=_trigger_seconds(document.get("trigger_seconds"), path),
         order=_choice(document, "order", path, ("afterimage", "normal")),
         format=_choice(document, "format", path, FORMATS),
         profile=_choice(document, "profile", path, ("browser", "exact")),
         crf=_crf(document.get("crf"), path),
-        loop=_int(document, "loop", path),
+        loop=_int(document, "loop", path, limits.PLAYS),
     )
-    return Preset(path.stem, path, title, options, rules_file, document)
+    preset = Preset(path.stem, path, title, options, rules_file, document)
+    check_sequence(options, preset.format, Sources.of_preset(path, options))
+    return preset
 
 
 def packaged_presets_dir() -> Path:

@@ -14,6 +14,7 @@ from typing import Any
 
 from .errors import ShapeError
 from .fit import NO_OFFSET, Offset
+from .limits import LONGEST_WHOLE, MAX_SIDE, letter_height_problem
 from .patterns import DIRECTIONS, PATTERNS
 from .target import (
     GridTarget,
@@ -55,12 +56,17 @@ class TargetAction(argparse.Action):
         setattr(namespace, self.dest, targets)
 
 
+def _short_digits(text: str) -> bool:
+    """Decimal digits few enough to convert (longer ones are past every bound anyway)."""
+    return text.isascii() and text.isdigit() and len(text) <= LONGEST_WHOLE
+
+
 def parse_fit(text: str) -> int | None:
     """'grid' (fit the grid, leaving a margin) or N, the drawing's larger side in cells."""
     if text == "grid":
         return None
-    if not text.isdigit() or int(text) < 1:
-        message = f"{text!r}: give 'grid' or a whole number of cells >= 1"
+    if not _short_digits(text) or not 1 <= int(text) <= MAX_SIDE:
+        message = f"{text!r}: give 'grid' or a whole number of cells from 1 to {MAX_SIDE}"
         raise argparse.ArgumentTypeError(message)
     return int(text)
 
@@ -69,7 +75,7 @@ def parse_offset(text: str) -> Offset:
     """'COL,ROW': whole cells right and down from the crosshair (negative: left, up)."""
     parts = text.split(",")
     try:
-        if len(parts) != 2:
+        if len(parts) != 2 or any(len(part) > LONGEST_WHOLE for part in parts):
             raise ValueError
         return int(parts[0]), int(parts[1])
     except ValueError:
@@ -90,10 +96,22 @@ def parse_thresholds(text: str) -> tuple[float, ...]:
 
 
 def parse_level(text: str) -> int:
-    if not text.isdigit() or int(text) < 1:
+    if not _short_digits(text) or int(text) < 1:
         message = f"{text!r}: give a level rank, a whole number >= 1"
         raise argparse.ArgumentTypeError(message)
     return int(text)
+
+
+def parse_letter_height(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        message = f"{text!r}: give the capital height as a number of cells, e.g. 10 or 7.5"
+        raise argparse.ArgumentTypeError(message) from None
+    problem = letter_height_problem(value)
+    if problem is not None:
+        raise argparse.ArgumentTypeError(problem)
+    return value
 
 
 def parse_pattern(spec: str) -> PatternTarget:
@@ -106,16 +124,17 @@ def parse_pattern(spec: str) -> PatternTarget:
     direction = "vertical"
     levels: tuple[int, ...] | None = None
     for part in parts:
-        if part.isdigit() and period is None and int(part) >= 1:
+        if _short_digits(part) and period is None and 1 <= int(part) <= MAX_SIDE:
             period = int(part)
         elif part in DIRECTIONS and kind == "stripes":
             direction = part
-        elif all(level.isdigit() for level in part.split("/")) and "/" in part:
+        elif all(_short_digits(level) for level in part.split("/")) and "/" in part:
             levels = tuple(int(level) for level in part.split("/"))
         else:
             message = (
                 f"--pattern {spec!r}: cannot read {part!r}; write NAME[:PERIOD][:DIRECTION][:A/B],"
-                " e.g. checkerboard:2, stripes:2:horizontal, checkerboard:1:1/3 or solid:2"
+                f" a period of 1 to {MAX_SIDE} cells, e.g. checkerboard:2, stripes:2:horizontal,"
+                " checkerboard:1:1/3 or solid:2"
             )
             raise ShapeError(message)
     if kind == "solid":

@@ -101,6 +101,37 @@ def test_bad_preset_values_are_refused_naming_file_and_key(
     assert str(path) in str(caught.value)
 
 
+@pytest.mark.parametrize(
+    ("line", "said"),
+    [
+        ("blur = -1", "blur -1 px is outside 1..8192 px"),
+        ("blur = 0", "blur 0 px is outside 1..8192 px"),
+        ("fps = 0", "frame rate 0 is outside 1..240"),
+        ("loop = -2", "loop -2 is outside 0..65536"),
+        ("crf = 100", "crf 100 is outside 0..51"),
+        ("size = [-800, 600]", "width -800 px is outside 16..8192 px"),
+        ("size = [800, 0]", "height 0 px is outside 16..8192 px"),
+        ('size = "0x600"', "width 0 px is outside 16..8192 px"),
+        ("square = 0", "square size 0 px is outside 1..8192 px"),
+        ("square = 200", "square size 200 px is larger than the image (200x150 px)"),
+        ("seed = -3", "seed -3 is outside 0..9223372036854775807"),
+        ("bias_seconds = 0", "0 must be more than 0 s"),
+        ('seed = "one"', "seed 'one' is not a whole number"),
+        ("trigger_seconds = [0.5, 1]", "2 values for 1 trigger image; give one value"),
+    ],
+)
+def test_every_preset_value_error_names_the_file_and_the_key(
+    folder: Path, block_font: Path, line: str, said: str
+) -> None:
+    key = line.split("=")[0].strip()
+    kept = [row for row in small_preset(block_font).splitlines() if not row.startswith(key + " ")]
+    path = write_preset(folder, "bad", "\n".join([*kept, line]))
+    with pytest.raises(InputError) as caught:
+        load_preset(path)
+    message = str(caught.value)
+    assert message.startswith(f"{path}: key {key!r}: ") and said in message
+
+
 def test_a_preset_without_targets_is_refused(folder: Path) -> None:
     path = write_preset(folder, "empty", 'title = "nothing"\n')
     with pytest.raises(InputError, match="'targets'"):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 from dataclasses import replace
 from fractions import Fraction
+from pathlib import Path
 
 import pytest
 from hypothesis import given
@@ -142,6 +143,17 @@ def test_the_wrong_number_of_trigger_durations_is_worded_for_the_case(
     assert words in str(caught.value)
     if triggers < 3:
         assert "3 or more" not in str(caught.value) and "first ones" not in str(caught.value)
+
+
+def test_two_durations_for_one_target_on_the_command_line(run_cli, tmp_path: Path) -> None:
+    status, _, err = run_cli(
+        "render", "--pattern", "solid:2", "--trigger-seconds", "1.5,5", "-o", tmp_path / "x.mp4"
+    )
+    assert status == 2
+    assert err.strip().splitlines()[-1] == (
+        "afterimage-video: error: --trigger-seconds: trigger durations 1.5,5: 2 values for"
+        " 1 trigger image; give one value"
+    )
 
 
 @pytest.mark.parametrize(
