@@ -14,6 +14,7 @@ import itertools
 import json
 import multiprocessing
 import time
+import traceback
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, replace
@@ -45,6 +46,18 @@ class Outcome:
     name: str
     status: str  # "written", "up to date" or "failed"
     detail: str  # seconds taken, notes or the error
+    trace: str = ""  # the traceback of an unexpected exception (a bug), else empty
+
+    @property
+    def is_bug(self) -> bool:
+        return bool(self.trace)
+
+
+def unexpected(name: str, error: BaseException) -> Outcome:
+    """One preset's failure by an exception no check foresaw: a bug, kept with its traceback."""
+    trace = "".join(traceback.format_exception(error))
+    detail = f"unexpected {type(error).__name__}: {error} (a bug; its traceback is above)"
+    return Outcome(name, "failed", detail, trace)
 
 
 @lru_cache(maxsize=1)
@@ -116,6 +129,8 @@ def run_job(job: Job) -> Outcome:
         notes = export(render_settings(preset.options), request)
     except AfterimageError as error:
         return Outcome(name, "failed", str(error))
+    except Exception as error:  # a bug in one preset's render must not cancel the others
+        return unexpected(name, error)
     seconds = time.perf_counter() - start
     detail = f"{seconds:.1f} s" + "".join(f"; {note}" for note in notes)
     return Outcome(name, "written", detail)
@@ -134,6 +149,9 @@ def plan_jobs(
         except AfterimageError as error:
             settled.append(Outcome(path.stem, "failed", str(error)))
             continue
+        except Exception as error:  # a bug reading one preset must not cancel the others
+            settled.append(unexpected(path.stem, error))
+            continue
         output = output_path(preset, directory)
         if not force and is_up_to_date(output, fingerprint):
             settled.append(Outcome(preset.name, "up to date", str(output)))
@@ -142,17 +160,24 @@ def plan_jobs(
     return jobs, settled
 
 
-def _completed(jobs: Sequence[Job], workers: int) -> Iterable[Outcome]:
+def _completed(
+    jobs: Sequence[Job], workers: int, work: Callable[[Job], Outcome] = run_job
+) -> Iterable[Outcome]:
+    """Each job's outcome as it completes; `work` renders one job (in a worker process)."""
     if workers <= 1 or len(jobs) <= 1:
-        yield from (run_job(job) for job in jobs)
+        yield from (work(job) for job in jobs)
         return
     # Spawned workers start clean (no threads or open pipes inherited from the parent).
     context = multiprocessing.get_context("spawn")
+    workers = min(workers, len(jobs))
     with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        futures: list[Future[Outcome]] = [pool.submit(run_job, job) for job in jobs]
+        futures: dict[Future[Outcome], Job] = {pool.submit(work, job): job for job in jobs}
         try:
             for future in as_completed(futures):
-                yield future.result()
+                try:
+                    yield future.result()
+                except Exception as error:  # a worker that died: that job's failure only
+                    yield unexpected(futures[future].preset.stem, error)
         except BaseException:
             for future in futures:
                 future.cancel()
@@ -174,5 +199,7 @@ def export_presets(
     for outcome in itertools.chain(settled, _completed(todo, jobs)):
         outcomes.append(outcome)
         count = f"[{len(outcomes):>{len(str(total))}}/{total}]"
+        if outcome.is_bug:
+            report(outcome.trace.rstrip("\n"))
         report(f"{count} {outcome.name}: {outcome.status} ({outcome.detail})")
     return outcomes

@@ -133,6 +133,9 @@ def run_presets(args: argparse.Namespace) -> int:
     failed = [outcome for outcome in outcomes if outcome.status == "failed"]
     for outcome in failed:
         print(f"{PROG}: error: {outcome.name}: {outcome.detail}", file=sys.stderr)
+    # Bad input is exit status 2, as everywhere; an unexpected exception is a bug: 1.
+    if any(outcome.is_bug for outcome in failed):
+        return 1
     return 2 if failed else 0
 
 

@@ -6,9 +6,11 @@ import json
 import os
 from pathlib import Path
 
+import batch_helpers
 import pytest
 from videotools import decode
 
+from afterimage_video import batch
 from afterimage_video.batch import export_presets
 from afterimage_video.cli import main
 
@@ -98,3 +100,60 @@ def test_a_failing_preset_is_reported_and_the_others_still_exported(
     assert "afterimage-video: error: bad:" in err and "frame rate" in err
     assert (out / "one.mp4").is_file() and (out / "two.gif").is_file()
     assert not (out / "bad.mp4").exists()
+
+
+def test_a_preset_with_a_bad_seed_fails_alone_naming_its_key(
+    folder: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    bad = folder / "bad.toml"
+    bad.write_text(preset_text("blocks.ttf", "no", 3).replace("seed = 3", "seed = -3"))
+    out = tmp_path / "videos"
+    names = [str(p) for p in sorted(folder.glob("*.toml"))]
+    assert main(["presets", "export", *names, "--out", str(out), "--jobs", "2"]) == 2
+    err = capsys.readouterr().err
+    assert f"afterimage-video: error: bad: {bad}: key 'seed': seed -3 is outside" in err
+    assert "Traceback" not in err
+    assert (out / "one.mp4").is_file() and (out / "two.gif").is_file()
+
+
+def test_an_unexpected_exception_is_that_presets_failure_with_its_traceback(
+    folder: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch
+) -> None:
+    real_export = batch.export
+
+    def export_with_a_bug(settings, request):  # type: ignore[no-untyped-def]
+        if request.output.stem == "one":
+            return {}["no such key"]  # a KeyError no check foresaw
+        return real_export(settings, request)
+
+    monkeypatch.setattr(batch, "export", export_with_a_bug)
+    out = tmp_path / "videos"
+    names = [str(p) for p in sorted(folder.glob("*.toml"))]
+    # An unexpected exception is a bug: exit status 1, not the 2 of bad input.
+    assert main(["presets", "export", *names, "--out", str(out), "--jobs", "1"]) == 1
+    err = capsys.readouterr().err
+    assert "Traceback (most recent call last)" in err and "export_with_a_bug" in err
+    assert "one: failed (unexpected KeyError: 'no such key'" in err
+    assert err.strip().splitlines()[-1].startswith("afterimage-video: error: one: unexpected")
+    assert (out / "two.gif").is_file() and not (out / "one.mp4").exists()
+
+
+def jobs_for(folder: Path, names: list[str]) -> list[batch.Job]:
+    return [batch.Job(folder / f"{name}.toml", folder / f"{name}.mp4", "") for name in names]
+
+
+def test_an_exception_escaping_a_worker_fails_only_its_preset(folder: Path) -> None:
+    jobs = jobs_for(folder, ["one", "bad", "two", "three"])
+    outcomes = {o.name: o for o in batch._completed(jobs, 2, batch_helpers.raise_for_bad)}
+    assert set(outcomes) == {"one", "bad", "two", "three"}
+    assert [name for name, o in outcomes.items() if o.status == "failed"] == ["bad"]
+    assert outcomes["bad"].is_bug and "RuntimeError: a bug in this preset" in outcomes["bad"].trace
+
+
+def test_a_worker_that_dies_ends_no_batch(folder: Path) -> None:
+    jobs = jobs_for(folder, ["bad", "one", "two"])
+    outcomes = list(batch._completed(jobs, 2, batch_helpers.die_for_bad))
+    # A dead worker breaks the pool: the jobs still in it fail, each reported, none lost.
+    assert sorted(o.name for o in outcomes) == ["bad", "one", "two"]
+    bad = next(o for o in outcomes if o.name == "bad")
+    assert bad.status == "failed" and "BrokenProcessPool" in bad.detail
