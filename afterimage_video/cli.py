@@ -39,8 +39,7 @@ from .presets import (
 )
 from .rules import BUILTIN_RULE_SETS, resolve_rule_set
 from .rules_report import list_text, report_document, report_text
-from .target_options import add_target_options, parse_letter_height, targets_from_options
-from .text import DEFAULT_LETTER_HEIGHT
+from .target_options import add_target_options, sequence_targets
 from .timeline import ORDERS, parse_seconds, parse_seconds_list
 
 PROG = "afterimage-video"
@@ -189,14 +188,6 @@ def _add_render(render_parser: argparse.ArgumentParser) -> None:
         help=f"trigger box blur n, 1..m (default {DEFAULT_BLUR})",
     )
     add("--size", metavar="WxH", help="image size, 16..8192 px a side (default 800x600)")
-    add("--font", type=Path, metavar="FILE", help="a TTF/OTF font instead of the grid font")
-    add(
-        "--letter-height",
-        type=parse_letter_height,
-        default=DEFAULT_LETTER_HEIGHT,
-        metavar="CELLS",
-        help="capital height in cells (default 10: the grid font's natural size)",
-    )
     add("--stills", type=Path, metavar="DIR", help="write bias.png, trigger-K.png, target-K.png")
     add(
         "-o",
@@ -289,10 +280,8 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def options_from_args(args: argparse.Namespace) -> SequenceOptions:
-    """The options given on the command line; None where an option was not given."""
-    targets = targets_from_options(args)
+    """The options given on the command line but the targets; None where one was not given."""
     return SequenceOptions(
-        targets=targets or None,
         rules=None if args.rules is None else resolve_rule_set(args.rules),
         seed=args.seed,
         size=None if args.size is None else _size(args.size),
@@ -313,10 +302,16 @@ def options_from_args(args: argparse.Namespace) -> SequenceOptions:
 
 
 def combined_options(args: argparse.Namespace) -> SequenceOptions:
-    """The preset's options (if one is named) overridden by those given, checked together."""
+    """The preset's options (if one is named) overridden by those given, checked together.
+
+    Target settings given (--font, --fit, ...) apply to the command line's
+    targets or, when it gives none, to the preset's.
+    """
     given = options_from_args(args)
     preset = None if args.preset is None else load_preset(find_preset(args.preset))
-    options = given if preset is None else overlay(preset.options, given)
+    base = SequenceOptions() if preset is None else preset.options
+    targets = sequence_targets(args, base.targets)
+    options = replace(overlay(base, given), targets=targets or None)
     named = {} if preset is None else dict(Sources.of_preset(preset.path, preset.options).named)
     named.update({name: flag for name, flag in FLAGS.items() if getattr(given, name) is not None})
     fmt = None if args.output is None else FORMATS.get(args.output.suffix.lower())

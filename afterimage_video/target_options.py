@@ -1,19 +1,25 @@
 """The render command's target options: which shapes, in which order, at which levels.
 
 Every ``--text``/``--svg``/``--image``/``--grid``/``--pattern`` is one target,
-collected in command-line order into ``args.targets`` as (kind, value)
-pairs; the other options here apply to every target of the kinds they name.
+collected in command-line order into ``args.targets`` as (kind, value) pairs.
+The settings options (``--font``, ``--letter-height``, ``--offset``,
+``--text-level``, ``--background-level``, ``--fit``, ``--thresholds``) apply to
+every target of the kinds they name: the command line's own targets or, when
+it gives none, a preset's, whose values they override. A pattern's symbol (in a
+preset) counts as a target of its own kind, but for --background-level: a
+symbol's background is the pattern. A setting given where no target is of its
+kinds would change nothing, so it is refused.
 """
 
 from __future__ import annotations
 
 import argparse
 from collections.abc import Sequence
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from .errors import ShapeError
-from .fit import NO_OFFSET, Offset
+from .errors import InputError, ShapeError
 from .limits import LONGEST_WHOLE, MAX_SIDE, letter_height_problem
 from .patterns import DIRECTIONS, PATTERNS
 from .target import (
@@ -21,6 +27,7 @@ from .target import (
     ImageTarget,
     PatternTarget,
     SvgTarget,
+    SymbolTarget,
     TargetSpec,
     TextTarget,
     checked_thresholds,
@@ -56,22 +63,25 @@ class TargetAction(argparse.Action):
         setattr(namespace, self.dest, targets)
 
 
+GRID_FIT = "grid"
+
+
 def _short_digits(text: str) -> bool:
     """Decimal digits few enough to convert (longer ones are past every bound anyway)."""
     return text.isascii() and text.isdigit() and len(text) <= LONGEST_WHOLE
 
 
-def parse_fit(text: str) -> int | None:
+def parse_fit(text: str) -> int | str:
     """'grid' (fit the grid, leaving a margin) or N, the drawing's larger side in cells."""
-    if text == "grid":
-        return None
+    if text == GRID_FIT:
+        return GRID_FIT
     if not _short_digits(text) or not 1 <= int(text) <= MAX_SIDE:
         message = f"{text!r}: give 'grid' or a whole number of cells from 1 to {MAX_SIDE}"
         raise argparse.ArgumentTypeError(message)
     return int(text)
 
 
-def parse_offset(text: str) -> Offset:
+def parse_offset(text: str) -> tuple[int, int]:
     """'COL,ROW': whole cells right and down from the crosshair (negative: left, up)."""
     parts = text.split(",")
     try:
@@ -143,8 +153,45 @@ def parse_pattern(spec: str) -> PatternTarget:
     return PatternTarget(kind, period=period or 1, direction=direction, levels=levels)
 
 
+@dataclass(frozen=True)
+class TargetSetting:
+    """An option that sets one field of every target of some kinds."""
+
+    flag: str
+    kinds: tuple[str, ...]  # the target kinds it applies to
+    field: str  # the target spec's field it sets
+    symbols: bool = True  # also a (preset) pattern's symbol of those kinds
+
+    @property
+    def dest(self) -> str:
+        return self.flag.removeprefix("--").replace("-", "_")
+
+    def kinds_text(self) -> str:
+        flags = [f"--{kind}" for kind in self.kinds]
+        listed = flags[0] if len(flags) == 1 else ", ".join(flags[:-1]) + " and " + flags[-1]
+        symbol = (
+            " (a preset pattern's symbol too)"
+            if self.symbols
+            else " (not a preset pattern's symbol: its background is the pattern)"
+        )
+        return f"{listed} targets{symbol}"
+
+
+SHAPED = ("text", "svg", "image", "grid")
+TARGET_SETTINGS = (
+    TargetSetting("--font", ("text",), "font"),
+    TargetSetting("--letter-height", ("text",), "letter_height"),
+    TargetSetting("--text-level", ("text",), "level"),
+    TargetSetting("--background-level", SHAPED, "background", symbols=False),
+    TargetSetting("--offset", SHAPED, "offset"),
+    TargetSetting("--fit", ("svg", "image"), "fit"),
+    TargetSetting("--thresholds", ("image",), "thresholds"),
+)
+
+
 def add_target_options(parser: argparse.ArgumentParser) -> None:
-    """The target options of `render`; --font and --letter-height stay with the command."""
+    """The target options of `render`. A setting not given stays None, so that it is known
+    whether it was given: only given ones override a preset's targets."""
     parser.set_defaults(targets=[])
     for flag, kind, metavar, help_text in TARGET_OPTIONS:
         parser.add_argument(
@@ -156,10 +203,16 @@ def add_target_options(parser: argparse.ArgumentParser) -> None:
             help=f"{help_text}; each is one target, in command-line order",
         )
     add = parser.add_argument
+    add("--font", type=Path, metavar="FILE", help="a TTF/OTF font instead of the grid font")
+    add(
+        "--letter-height",
+        type=parse_letter_height,
+        metavar="CELLS",
+        help="capital height in cells (default 10: the grid font's natural size)",
+    )
     add(
         "--fit",
         type=parse_fit,
-        default=None,
         metavar="grid|N",
         help="--svg/--image size: 'grid' (default) fills the grid but a 2-cell margin;"
         " N makes the larger side N cells",
@@ -167,10 +220,9 @@ def add_target_options(parser: argparse.ArgumentParser) -> None:
     add(
         "--offset",
         type=parse_offset,
-        default=NO_OFFSET,
         metavar="COL,ROW",
         help="move --text/--svg/--image/--grid targets by whole cells from the crosshair"
-        " (right, down); write --offset=-3,2 for negative columns",
+        " (right, down; default 0,0); write --offset=-3,2 for negative columns",
     )
     add(
         "--text-level",
@@ -193,22 +245,105 @@ def add_target_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def target_from_option(kind: str, value: str, args: argparse.Namespace) -> TargetSpec:
-    """One command-line target, with the options that apply to its kind."""
-    background = args.background_level
+def kind_of(spec: TargetSpec) -> str:
+    if isinstance(spec, TextTarget):
+        return "text"
+    if isinstance(spec, SvgTarget):
+        return "svg"
+    if isinstance(spec, ImageTarget):
+        return "image"
+    if isinstance(spec, GridTarget):
+        return "grid"
+    return "pattern"
+
+
+Given = tuple[tuple[TargetSetting, Any], ...]
+
+
+def given_settings(args: argparse.Namespace) -> Given:
+    """The settings given on the command line, with the values their fields take."""
+    given = []
+    for setting in TARGET_SETTINGS:
+        value = getattr(args, setting.dest, None)
+        if value is not None:
+            # --fit grid is given, and sets the field to None: fit the grid.
+            grid_fit = setting.flag == "--fit" and value == GRID_FIT
+            given.append((setting, None if grid_fit else value))
+    return tuple(given)
+
+
+def _set(spec: SymbolTarget, given: Given, symbol: bool) -> SymbolTarget:
+    kind = kind_of(spec)
+    changes = {
+        setting.field: value
+        for setting, value in given
+        if kind in setting.kinds and (setting.symbols or not symbol)
+    }
+    return replace(spec, **changes)
+
+
+def with_settings(spec: TargetSpec, given: Given) -> TargetSpec:
+    """The target with every given setting of its kind (and its symbol's) in place."""
+    if isinstance(spec, PatternTarget):
+        if spec.symbol is None:
+            return spec
+        return replace(spec, symbol=_set(spec.symbol, given, symbol=True))
+    return _set(spec, given, symbol=False)
+
+
+def _kinds(targets: Sequence[TargetSpec], symbols: bool) -> set[str]:
+    kinds = {kind_of(spec) for spec in targets}
+    if symbols:
+        kinds |= {
+            kind_of(spec.symbol)
+            for spec in targets
+            if isinstance(spec, PatternTarget) and spec.symbol is not None
+        }
+    return kinds
+
+
+def refuse_unused(given: Given, targets: Sequence[TargetSpec]) -> None:
+    """A setting for kinds that no target has would change nothing: say so."""
+    for setting, _ in given:
+        if not set(setting.kinds) & _kinds(targets, setting.symbols):
+            shown = ", ".join(spec.label for spec in targets[:4])
+            more = f" and {len(targets) - 4} more" if len(targets) > 4 else ""
+            message = (
+                f"{setting.flag} applies to {setting.kinds_text()}, and no target here is"
+                f" one (the targets: {shown}{more}); drop {setting.flag} or add such a target"
+            )
+            raise InputError(message)
+
+
+def bare_target(kind: str, value: str) -> TargetSpec:
+    """A command-line target with every setting at its default."""
     if kind == "text":
-        return TextTarget(
-            value, args.font, args.letter_height, args.text_level, background, args.offset
-        )
+        return TextTarget(value)
     if kind == "svg":
-        return SvgTarget(Path(value), args.fit, args.offset, background=background)
+        return SvgTarget(Path(value))
     if kind == "image":
-        return ImageTarget(Path(value), args.fit, args.offset, args.thresholds, background)
+        return ImageTarget(Path(value))
     if kind == "grid":
-        return GridTarget(Path(value), offset=args.offset, background=background)
+        return GridTarget(Path(value))
     return parse_pattern(value)
 
 
 def targets_from_options(args: argparse.Namespace) -> tuple[TargetSpec, ...]:
-    """The command line's targets in order; empty if none was given."""
-    return tuple(target_from_option(kind, value, args) for kind, value in args.targets)
+    """The command line's targets in order, with the settings given; empty if none was given."""
+    given = given_settings(args)
+    return tuple(with_settings(bare_target(kind, value), given) for kind, value in args.targets)
+
+
+def sequence_targets(
+    args: argparse.Namespace, preset_targets: Sequence[TargetSpec] | None
+) -> tuple[TargetSpec, ...]:
+    """The command line's targets if it gives any, else the preset's; with the settings given.
+
+    A setting given for kinds that none of these targets has is refused.
+    """
+    given = given_settings(args)
+    own = tuple(bare_target(kind, value) for kind, value in args.targets)
+    targets = tuple(with_settings(spec, given) for spec in own or preset_targets or ())
+    if targets:
+        refuse_unused(given, targets)
+    return targets
