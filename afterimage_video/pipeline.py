@@ -20,6 +20,7 @@ from .naive_model import require_consistent
 from .properties import word_levels
 from .rules import BUILTIN_RULE_SETS, RuleSet
 from .target import TargetSpec, TextTarget, target_grid
+from .text import WordMisfitError
 
 Grid = np.ndarray[Any, np.dtype[np.int64]]
 Intensities = np.ndarray[Any, np.dtype[np.float64]]
@@ -85,7 +86,11 @@ def render(settings: RenderSettings) -> Rendered:
     if not settings.ignore_naive_model:
         require_consistent(rules)
     specs = tuple(with_word_levels(spec, rules) for spec in settings.targets)
-    targets = tuple(target_grid(spec, geometry, rules.levels) for spec in specs)
+    try:
+        targets = tuple(target_grid(spec, geometry, rules.levels) for spec in specs)
+    except WordMisfitError as error:
+        # Only here is the blur known: a suggested smaller square must stay >= it.
+        raise WordMisfitError(error.misfit, settings.blur) from None
     encoded = encode_sequence(targets, rules, settings.seed)
     return Rendered(
         settings=settings,

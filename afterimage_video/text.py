@@ -5,6 +5,8 @@ font's capital height spans ``letter_height`` cells, centred on the grid corner
 at the crosshair, rasterised at ``SUPERSAMPLING`` pixels a cell and averaged
 per cell. With the project's grid font at its natural size (cap height 10
 cells) every glyph cell lands exactly on one grid cell, so coverage is 0 or 1.
+A word larger than the grid is refused, naming the largest square at which it
+would fit: the letter height is in cells, so a smaller square makes room.
 """
 
 from __future__ import annotations
@@ -41,6 +43,63 @@ class Layout:
     left_cell: int
     top_cell: int
     bounds: tuple[float, float, float, float]  # ink box in font units: xmin, ymin, xmax, ymax
+
+
+@dataclass(frozen=True)
+class Misfit:
+    """A word that needs more cells than the grid has; says at which square it would fit."""
+
+    word: str
+    columns: int  # cells the word needs
+    rows: int
+    letter_height: float
+    geometry: Geometry
+    offset: Offset
+
+    def fits(self, square: int) -> bool:
+        """Whether the word fits, centred and moved by the offset, at this square size."""
+        geometry = Geometry(self.geometry.width, self.geometry.height, square)
+        if self.columns > geometry.columns or self.rows > geometry.rows:
+            return False
+        try:
+            box_origin(self.columns, self.rows, geometry, self.offset, self.word)
+        except FitError:
+            return False
+        return True
+
+    def largest_square(self) -> int | None:
+        """The largest square below the present one at which the word fits; None if none does.
+
+        The letter height is in cells, so a smaller square makes more of them
+        at the same image size without changing the cells the word needs.
+        """
+        return next((m for m in range(self.geometry.square - 1, 0, -1) if self.fits(m)), None)
+
+    def message(self, blur: int = 1) -> str:
+        """The error, with the largest --square that fits; it must stay >= the blur (m >= n)."""
+        g = self.geometry
+        problem = (
+            f"text {self.word!r} needs {self.columns} x {self.rows} cells (columns x rows) at"
+            f" letter height {self.letter_height:g}, but the grid has {g.columns} x {g.rows}"
+            f" ({g.width}x{g.height} px at square {g.square})"
+        )
+        square = self.largest_square()
+        if square is None:
+            advice = "use a shorter word, a smaller --letter-height or a larger --size"
+            return f"{problem}, and even square 1 is too few cells: {advice}"
+        cells = Geometry(g.width, g.height, square)
+        advice = f"--square {square} ({cells.columns} x {cells.rows} cells)"
+        if square < blur:
+            advice += f" with --blur {square} or less (the blur is at most the square)"
+        return f"{problem}: use {advice}, a shorter word or a smaller --letter-height"
+
+
+class WordMisfitError(FitError):
+    """A word larger than the grid; the message suggests a square, at least `blur` if it can."""
+
+    def __init__(self, misfit: Misfit, blur: int = 1) -> None:
+        super().__init__(misfit.message(blur))
+        self.misfit = misfit
 
 
 def grid_font_path() -> Path:
@@ -124,13 +183,7 @@ def layout_word(
     width = math.ceil((xmax - xmin) * cells_per_unit - 1e-9)
     height = math.ceil((ymax - ymin) * cells_per_unit - 1e-9)
     if width > geometry.columns or height > geometry.rows:
-        message = (
-            f"text {word!r} needs {width} x {height} cells (columns x rows) at letter height"
-            f" {letter_height:g}, but the grid has {geometry.columns} x {geometry.rows}"
-            f" ({geometry.width}x{geometry.height} px at square {geometry.square}):"
-            " use a shorter word, a smaller --square or a smaller --letter-height"
-        )
-        raise FitError(message)
+        raise WordMisfitError(Misfit(word, width, height, letter_height, geometry, offset))
     hint = "use a smaller --offset, a shorter word or a smaller --letter-height"
     left, top = box_origin(width, height, geometry, offset, f"text {word!r}", hint)
     return Layout(
