@@ -12,12 +12,15 @@ from typing import Any
 import numpy as np
 
 from .encode import encode_sequence
+from .errors import InputError
 from .grid import Geometry
 from .images import Crosshair, bias_image, check_blur, target_image, trigger_image
+from .limits import SEED
 from .naive_model import require_consistent
 from .properties import word_levels
 from .rules import BUILTIN_RULE_SETS, RuleSet
 from .target import TargetSpec, TextTarget, target_grid
+from .text import WordMisfitError
 
 Grid = np.ndarray[Any, np.dtype[np.int64]]
 Intensities = np.ndarray[Any, np.dtype[np.float64]]
@@ -39,6 +42,13 @@ class RenderSettings:
     crosshair: Crosshair = field(default_factory=Crosshair)
     # A rule set whose pairs contradict the naive model of Section 2.3 is refused unless set.
     ignore_naive_model: bool = False
+
+    def __post_init__(self) -> None:
+        # numpy takes any non-negative seed; the bound keeps seeds 64-bit, as manifests store them.
+        problem = SEED.problem(self.seed)
+        if problem is not None:
+            message = f"seed {problem}"
+            raise InputError(message)
 
 
 @dataclass(frozen=True)
@@ -76,7 +86,11 @@ def render(settings: RenderSettings) -> Rendered:
     if not settings.ignore_naive_model:
         require_consistent(rules)
     specs = tuple(with_word_levels(spec, rules) for spec in settings.targets)
-    targets = tuple(target_grid(spec, geometry, rules.levels) for spec in specs)
+    try:
+        targets = tuple(target_grid(spec, geometry, rules.levels) for spec in specs)
+    except WordMisfitError as error:
+        # Only here is the blur known: a suggested smaller square must stay >= it.
+        raise WordMisfitError(error.misfit, settings.blur) from None
     encoded = encode_sequence(targets, rules, settings.seed)
     return Rendered(
         settings=settings,

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import re
+from dataclasses import replace
 from fractions import Fraction
+from pathlib import Path
 
 import pytest
 from hypothesis import given
@@ -119,3 +122,58 @@ def test_a_segment_shorter_than_a_frame_is_refused() -> None:
 def test_the_wrong_number_of_trigger_durations_is_refused() -> None:
     with pytest.raises(InputError, match="3 values for 2 trigger images"):
         plan(Timing(trigger_seconds=(Fraction(1),) * 3), 2)
+
+
+@pytest.mark.parametrize(
+    ("given", "triggers", "words"),
+    [
+        (2, 1, "1.5,5: 2 values for 1 trigger image; give one value"),
+        (3, 1, "1.5,5,5: 3 values for 1 trigger image; give one value"),
+        (3, 2, "1.5,5,5: 3 values for 2 trigger images; give one value (both alike) or two"),
+        (4, 3, "4 values for 3 trigger images; give 1 (all alike), 3 (one each) or 2 (the first"),
+        (3, 5, "3 values for 5 trigger images; give 1 (all alike), 5 (one each) or 2"),
+    ],
+)
+def test_the_wrong_number_of_trigger_durations_is_worded_for_the_case(
+    given: int, triggers: int, words: str
+) -> None:
+    durations = (Fraction(3, 2), *(Fraction(5),) * (given - 1))
+    with pytest.raises(InputError) as caught:
+        plan(Timing(trigger_seconds=durations), triggers)
+    assert words in str(caught.value)
+    if triggers < 3:
+        assert "3 or more" not in str(caught.value) and "first ones" not in str(caught.value)
+
+
+def test_two_durations_for_one_target_on_the_command_line(run_cli, tmp_path: Path) -> None:
+    status, _, err = run_cli(
+        "render", "--pattern", "solid:2", "--trigger-seconds", "1.5,5", "-o", tmp_path / "x.mp4"
+    )
+    assert status == 2
+    assert err.strip().splitlines()[-1] == (
+        "afterimage-video: error: --trigger-seconds: trigger durations 1.5,5: 2 values for"
+        " 1 trigger image; give one value"
+    )
+
+
+@pytest.mark.parametrize(
+    ("keywords", "words"),
+    [
+        ({"bias_seconds": Fraction(3601)}, "more than 3600 s (1 hour)"),
+        ({"trigger_seconds": (Fraction(1, 1000),)}, "shorter than one frame"),
+        ({"plays": 0}, "play 1..65536 times, not 0"),
+        ({"plays": 65537}, "play 1..65536 times, not 65537"),
+    ],
+)
+def test_timings_out_of_bounds_are_refused_whoever_makes_them(
+    keywords: dict[str, object], words: str
+) -> None:
+    with pytest.raises(InputError, match=re.escape(words)):
+        Timing(**keywords)  # type: ignore[arg-type]
+
+
+def test_a_plan_longer_than_24_hours_is_refused_before_any_segment_is_made() -> None:
+    timing = Timing(bias_seconds=Fraction(3600), trigger_seconds=(Fraction(3600),), plays=13)
+    with pytest.raises(InputError, match=r"lasts 93600 s \(26 hours\); 24 hours at most"):
+        plan(timing, 1)
+    assert plan(replace(timing, plays=12), 1).timeline.seconds == 24 * 3600
