@@ -88,23 +88,30 @@ def rule_set_from_triples(name: str, triples: Sequence[Any], where: str) -> Rule
     return rules
 
 
+def _shown(value: Any) -> str:
+    """A value from a file as it appears in a message, cut short if it is long."""
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
 def _checked_pair(raw: Any, where: str, index: int) -> Pair:
     if not isinstance(raw, Sequence) or isinstance(raw, str) or len(raw) != 3:
-        message = f"{where}: pair {index} is {raw!r}; write it as [bias, trigger, level]"
+        message = f"{where}: pair {index} is {_shown(raw)}; write it as [bias, trigger, level]"
         raise RuleSetError(message)
     bias, trigger, rank = raw
+    shown = _shown(raw)
     for label, value in (("bias", bias), ("trigger", trigger)):
         if isinstance(value, bool) or not isinstance(value, int | float):
-            message = f"{where}: pair {index} {raw!r}: {label} {value!r} is not a number"
+            message = f"{where}: pair {index} {shown}: {label} {_shown(value)} is not a number"
             raise RuleSetError(message)
         if not 0 <= value <= 1:
             message = (
-                f"{where}: pair {index} {raw!r}: {label} {value} is outside [0, 1];"
+                f"{where}: pair {index} {shown}: {label} {value} is outside [0, 1];"
                 " intensities run from 0 (black) to 1 (white)"
             )
             raise RuleSetError(message)
     if isinstance(rank, bool) or not isinstance(rank, int) or rank < 1:
-        message = f"{where}: pair {index} {raw!r}: level {rank!r} must be a whole number >= 1"
+        message = f"{where}: pair {index} {shown}: level {_shown(rank)} must be a whole number >= 1"
         raise RuleSetError(message)
     return Pair(float(bias), float(trigger), rank)
 

@@ -1,5 +1,14 @@
 """Reading a user's files: shapes with a size limit, so a huge file is refused before it is
-read; TOML documents (presets, rule sets) with errors naming the file."""
+read; TOML documents (presets, rule sets) likewise, with errors naming the file.
+
+A TOML document is read to at most ``MAX_TOML_BYTES`` and may nest arrays and
+tables at most ``MAX_TOML_DEPTH`` deep: a preset or rule set needs four or five
+levels, and tomllib parses nested arrays by recursion, so a document nested
+thousands deep would otherwise end in a RecursionError rather than an error
+naming the file. Within the size limit a document cannot exhaust memory: TOML
+has no references, so what is parsed is never larger than a small multiple of
+the text.
+"""
 
 from __future__ import annotations
 
@@ -8,6 +17,9 @@ from pathlib import Path
 from typing import Any
 
 from .errors import AfterimageError, ShapeError
+
+MAX_TOML_BYTES = 1024 * 1024
+MAX_TOML_DEPTH = 32
 
 
 def read_limited(path: Path, limit: int, what: str) -> bytes:
@@ -30,16 +42,62 @@ def read_limited(path: Path, limit: int, what: str) -> bytes:
     return data
 
 
-def read_toml(path: Path, what: str, error: type[AfterimageError]) -> dict[str, Any]:
-    """A TOML document; `error` raised with a message naming the file if it cannot be read."""
+def _toml_bytes(path: Path, what: str, error: type[AfterimageError]) -> bytes:
+    """At most MAX_TOML_BYTES + 1 bytes, so that a larger file (or /dev/zero) is known as such."""
     try:
-        return tomllib.loads(path.read_text(encoding="utf-8"))
+        with path.open("rb") as handle:
+            data = handle.read(MAX_TOML_BYTES + 1)
     except FileNotFoundError:
         message = f"{path}: cannot read {what}: no such file"
+        raise error(message) from None
     except IsADirectoryError:
         message = f"{path}: cannot read {what}: is a folder"
+        raise error(message) from None
     except OSError as problem:
         message = f"{path}: cannot read {what}: {problem.strerror}"
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as problem:
+        raise error(message) from None
+    if len(data) > MAX_TOML_BYTES:
+        message = f"{path}: larger than {MAX_TOML_BYTES:,} bytes, the limit for {what} files"
+        raise error(message)
+    return data
+
+
+def nesting_depth(value: Any) -> int:
+    """How deep lists and tables nest in a parsed document (a scalar is 0), without recursion."""
+    deepest = 0
+    stack: list[tuple[Any, int]] = [(value, 0)]
+    while stack:
+        item, depth = stack.pop()
+        if isinstance(item, dict):
+            children: Any = item.values()
+        elif isinstance(item, list):
+            children = item
+        else:
+            continue
+        deepest = max(deepest, depth + 1)
+        if deepest > MAX_TOML_DEPTH:
+            break
+        stack.extend((child, depth + 1) for child in children)
+    return deepest
+
+
+def read_toml(path: Path, what: str, error: type[AfterimageError]) -> dict[str, Any]:
+    """A TOML document; `error` raised with a message naming the file if it cannot be read."""
+    data = _toml_bytes(path, what, error)
+    too_deep = (
+        f"{path}: arrays or tables nested more than {MAX_TOML_DEPTH} deep; a {what} file"
+        " needs only a few levels"
+    )
+    try:
+        document = tomllib.loads(data.decode("utf-8"))
+    except RecursionError:
+        raise error(too_deep) from None
+    except UnicodeDecodeError as problem:
+        message = f"{path}: not UTF-8 text (byte {problem.start + 1}); save the file as UTF-8"
+        raise error(message) from None
+    except tomllib.TOMLDecodeError as problem:
         message = f"{path}: not a valid TOML file: {problem}"
-    raise error(message)
+        raise error(message) from None
+    if nesting_depth(document) > MAX_TOML_DEPTH:
+        raise error(too_deep)
+    return document

@@ -1,0 +1,91 @@
+"""TOML documents (rule sets, presets) are read with a size and a nesting limit, errors naming
+the file; deeply nested or endless input ends in one error line, not a traceback."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from afterimage_video import sourcefile
+from afterimage_video.errors import InputError, RuleSetError
+from afterimage_video.rules import load_rule_set_file
+from afterimage_video.sourcefile import MAX_TOML_BYTES, MAX_TOML_DEPTH, read_toml
+
+
+def nested_pairs(depth: int) -> str:
+    return "pairs = " + "[" * depth + "]" * depth + "\n"
+
+
+@pytest.mark.parametrize("depth", [MAX_TOML_DEPTH + 1, 2000, 100_000])
+def test_deeply_nested_arrays_are_refused_naming_the_file(tmp_path: Path, depth: int) -> None:
+    path = tmp_path / "deep.toml"
+    path.write_text(nested_pairs(depth), encoding="utf-8")
+    with pytest.raises(RuleSetError, match=rf"^{path}: arrays or tables nested more than 32 deep"):
+        load_rule_set_file(path)
+
+
+def test_nesting_up_to_the_limit_reaches_the_rule_set_checks(tmp_path: Path) -> None:
+    path = tmp_path / "deep.toml"
+    # The document's table is the first level, so `pairs` may nest one less.
+    path.write_text(nested_pairs(MAX_TOML_DEPTH - 1), encoding="utf-8")
+    # The document is read; the pair is then refused for its shape, cut short in the message.
+    with pytest.raises(RuleSetError, match=r"pair 1 is \[\[\[.*; write it as") as raised:
+        load_rule_set_file(path)
+    assert len(str(raised.value)) < 200
+
+
+def test_deep_tables_and_dotted_keys_count_too(tmp_path: Path) -> None:
+    path = tmp_path / "preset.toml"
+    path.write_text("[" + ".".join(["a"] * 40) + "]\nb = 1\n", encoding="utf-8")
+    with pytest.raises(InputError, match="nested more than 32 deep"):
+        read_toml(path, "preset", InputError)
+    inline = tmp_path / "inline.toml"
+    inline.write_text("t = " + "{a = " * 2000 + "1" + "}" * 2000 + "\n", encoding="utf-8")
+    with pytest.raises(InputError, match=rf"^{inline}: arrays or tables nested"):
+        read_toml(inline, "preset", InputError)
+
+
+def test_a_preset_nested_100000_deep_is_one_error_line(
+    tmp_path: Path,
+    run_cli,  # type: ignore[no-untyped-def]
+) -> None:
+    preset = tmp_path / "deep.toml"
+    preset.write_text('title = "x"\ntargets = ' + "[" * 100_000 + "]" * 100_000, encoding="utf-8")
+    out = tmp_path / "out.json"
+    status, _, err = run_cli("render", preset, "-o", out)
+    assert status == 2
+    assert err.strip().splitlines() == [
+        f"afterimage-video: error: {preset}: arrays or tables nested more than 32 deep;"
+        " a preset file needs only a few levels"
+    ]
+    assert not out.exists()
+
+
+def test_a_file_over_the_size_limit_is_refused_after_reading_one_byte_more(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(sourcefile, "MAX_TOML_BYTES", 64)
+    path = tmp_path / "big.toml"
+    path.write_text("pairs = [[1, 0.25, 1], [0, 0.25, 2]]" + " " * 29, encoding="utf-8")
+    assert len(path.read_bytes()) == 65
+    with pytest.raises(RuleSetError, match=rf"^{path}: larger than 64 bytes, the limit"):
+        load_rule_set_file(path)
+    path.write_text("pairs = [[1, 0.25, 1], [0, 0.25, 2]]" + " " * 28, encoding="utf-8")
+    assert len(load_rule_set_file(path).pairs) == 2
+
+
+def test_an_endless_file_is_refused_at_the_limit(run_cli) -> None:  # type: ignore[no-untyped-def]
+    status, _, err = run_cli("rules", "show", "/dev/zero")
+    assert status == 2
+    assert err.strip() == (
+        f"afterimage-video: error: /dev/zero: larger than {MAX_TOML_BYTES:,} bytes,"
+        " the limit for rule set files"
+    )
+
+
+def test_not_utf8_names_the_byte(tmp_path: Path) -> None:
+    path = tmp_path / "latin.toml"
+    path.write_bytes(b'name = "caf\xe9"\n')
+    with pytest.raises(RuleSetError, match=rf"^{path}: not UTF-8 text \(byte 12\)"):
+        load_rule_set_file(path)
