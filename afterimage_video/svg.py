@@ -32,6 +32,7 @@ drawing's size.
 
 from __future__ import annotations
 
+import codecs
 import math
 import re
 from dataclasses import dataclass, field, replace
@@ -156,6 +157,7 @@ class _Node:
     svg: bool
     attrs: dict[str, str]
     line: int
+    column: int = 1
     children: list[_Node] = field(default_factory=list)
     text: list[str] = field(default_factory=list)
 
@@ -166,9 +168,102 @@ def _split_name(name: str) -> tuple[str, str]:
     return namespace, local
 
 
+# The encodings expat decodes itself, by Python's name for each: any other name in an XML
+# declaration would be handed to Python's codecs, which fail on unknown, multi-byte and
+# non-text codecs ("x", "UTF-32", "rot13") with a LookupError, ValueError or UnicodeError.
+EXPAT_ENCODINGS = {
+    "utf-8": "UTF-8",
+    "utf-16": "UTF-16",
+    "utf-16-le": "UTF-16LE",
+    "utf-16-be": "UTF-16BE",
+    "iso8859-1": "ISO-8859-1",
+    "ascii": "US-ASCII",
+}
+DECLARATION_RE = re.compile(r"\s*<\?xml(?=\s)(.*?)\?>", re.DOTALL)
+ENCODING_RE = re.compile(r"\bencoding\s*=\s*([\"'])(.*?)\1", re.DOTALL)
+ENCODING_NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9._-]{0,39}")
+
+
+def _byte_family(data: bytes) -> str:
+    """The Python codec that reads the XML declaration: UTF-16 by its BOM or first '<', or
+    latin-1, which reads the ASCII of any 8-bit encoding's declaration byte for byte."""
+    if data.startswith((b"\xfe\xff", b"\x00<")):
+        return "utf-16-be"
+    if data.startswith((b"\xff\xfe", b"<\x00")):
+        return "utf-16-le"
+    return "latin-1"
+
+
+def _declared_encoding(data: bytes) -> str | None:
+    """The encoding named in the XML declaration, or None where there is none."""
+    text = data.decode(_byte_family(data), "replace").removeprefix("\ufeff")
+    text = text.removeprefix("\u00ef\u00bb\u00bf")  # a UTF-8 BOM read as latin-1
+    declaration = DECLARATION_RE.match(text)
+    if declaration is None:
+        return None
+    encoding = ENCODING_RE.search(declaration.group(1))
+    return None if encoding is None else encoding.group(2)
+
+
+def xml_encoding(data: bytes, name: str) -> str | None:
+    """The encoding to give expat for the document, None to let it read the declaration itself.
+
+    A declared name that expat knows is left to expat (which also checks it
+    against the bytes); an alias of one, such as "utf8" or "latin1", is given to
+    expat as the encoding it names; any other is refused. So expat never asks
+    Python's codecs for an encoding.
+    """
+    declared = _declared_encoding(data)
+    if declared is None or declared.upper() in EXPAT_ENCODINGS.values():
+        return None
+    known = None
+    if ENCODING_NAME_RE.fullmatch(declared):
+        try:
+            known = EXPAT_ENCODINGS.get(codecs.lookup(declared).name)
+        except LookupError:
+            known = None
+    if known is None:
+        message = (
+            f"{name}: unsupported encoding {_short(declared)!r} in the XML declaration;"
+            " save the file as UTF-8 (UTF-8, UTF-16, ISO-8859-1 and US-ASCII are read)"
+        )
+        raise ShapeError(message)
+    return known
+
+
+def _error_context(
+    data: bytes, encoding: str | None, error: expat.ExpatError, open_: list[_Node]
+) -> str:
+    """Which element a well-formedness error is in: the tag a mismatched end tag closes, the
+    start tag being read, or the innermost element still open."""
+    # Decoded as expat reads it, the BOM kept: expat counts it as a column of line 1.
+    family = _byte_family(data)
+    codec = family if family != "latin-1" else encoding or _declared_encoding(data) or "utf-8"
+    lines = re.split(r"\r\n|\r|\n", data.decode(codec, "replace"))
+    if error.lineno > len(lines):
+        return ""
+    at = sum(len(line) + 1 for line in lines[: error.lineno - 1]) + error.offset
+    text = "\n".join(lines)
+    inner = open_[-1] if open_ else None
+    opened = (
+        "" if inner is None else f"<{inner.tag}> opened at line {inner.line}, column {inner.column}"
+    )
+    if error.code == expat.errors.codes[expat.errors.XML_ERROR_TAG_MISMATCH] and inner:
+        closing = re.match(r"[^\s>]{1,40}", text[at:])
+        return f": </{closing.group(0) if closing else '?'}> closes {opened}"
+    start = text.rfind("<", 0, at)
+    tag = re.match(r"<([A-Za-z_:][^\s/>]{0,40})[^>]*\Z", text[start:at]) if start >= 0 else None
+    if tag is not None:
+        line = text.count("\n", 0, start) + 1
+        column = start - (text.rfind("\n", 0, start) + 1) + 1
+        return f" in <{tag.group(1)}> starting at line {line}, column {column}"
+    return "" if inner is None else f" inside {opened}"
+
+
 def parse_xml(data: bytes, name: str) -> _Node:
     """The element tree, built by expat with every entity declaration refused."""
-    parser = expat.ParserCreate(namespace_separator=" ")
+    encoding = xml_encoding(data, name)
+    parser = expat.ParserCreate(encoding, namespace_separator=" ")
     parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
     stack: list[_Node] = []
     roots: list[_Node] = []
@@ -197,7 +292,7 @@ def parse_xml(data: bytes, name: str) -> _Node:
         # A file without xmlns (hand-written) is taken as SVG throughout.
         in_svg = namespace == SVG_NS or namespace == root_namespace == ""
         own = {key: value for key, value in attrs.items() if " " not in key}
-        node = _Node(local, in_svg, own, parser.CurrentLineNumber)
+        node = _Node(local, in_svg, own, parser.CurrentLineNumber, parser.CurrentColumnNumber + 1)
         (stack[-1].children if stack else roots).append(node)
         stack.append(node)
 
@@ -231,7 +326,8 @@ def parse_xml(data: bytes, name: str) -> _Node:
     except expat.ExpatError as error:
         reason = expat.ErrorString(error.code)
         where = f"{name} line {error.lineno}, column {error.offset + 1}"
-        message = f"{where}: not well-formed XML: {reason}"
+        context = _error_context(data, encoding, error, stack)
+        message = f"{where}: not well-formed XML: {reason}{context}"
         raise ShapeError(message) from None
     if not roots or roots[0].tag != "svg" or not roots[0].svg:
         found = f"<{roots[0].tag}>" if roots else "nothing"

@@ -221,3 +221,115 @@ def test_an_unnamespaced_child_of_an_svg_root_is_foreign() -> None:
 def test_a_file_without_xmlns_is_read_as_svg() -> None:
     drawing = _parse('<svg viewBox="0 0 4 4"><rect width="2" height="2" fill="white"/></svg>')
     assert [paint.lightness for paint in drawing.paints] == [1.0]
+
+
+# ---------------------------------------------------------------- encodings
+
+RECT = '<rect width="2" height="2" fill="white"/>'
+
+
+def _declared(encoding: str, text_encoding: str = "utf-8") -> bytes:
+    text = f'<?xml version="1.0" encoding="{encoding}"?>{SVG_OPEN}{RECT}</svg>'
+    return text.encode(text_encoding)
+
+
+@pytest.mark.parametrize(
+    "encoding",
+    ["x", "rot13", "hex", "base64", "zlib", "UTF-32", "utf-7", "idna", "cp1252", "utf-8-sig"],
+)
+def test_an_encoding_expat_cannot_read_itself_is_refused(encoding: str) -> None:
+    with pytest.raises(ShapeError, match=rf"^t.svg: unsupported encoding '{encoding}' in the XML"):
+        parse_svg(_declared(encoding), "t.svg")
+
+
+@pytest.mark.parametrize(
+    ("encoding", "text_encoding"),
+    [
+        ("UTF-8", "utf-8"),
+        ("utf-8", "utf-8"),
+        ("utf8", "utf-8"),
+        ("ISO-8859-1", "latin-1"),
+        ("latin1", "latin-1"),
+        ("US-ASCII", "ascii"),
+        ("ascii", "ascii"),
+        ("UTF-16", "utf-16"),
+        ("UTF-16LE", "utf-16-le"),
+        ("UTF-16BE", "utf-16-be"),
+    ],
+)
+def test_the_encodings_expat_reads_and_their_aliases(encoding: str, text_encoding: str) -> None:
+    drawing = parse_svg(_declared(encoding, text_encoding), "t.svg")
+    assert [paint.lightness for paint in drawing.paints] == [1.0]
+
+
+def test_a_latin1_document_keeps_its_characters() -> None:
+    text = f'<?xml version="1.0" encoding="latin1"?>{SVG_OPEN}<desc>caf\xe9</desc>{RECT}</svg>'
+    assert len(parse_svg(text.encode("latin-1"), "t.svg").paints) == 1
+
+
+def test_an_unsupported_encoding_in_utf16_text_is_refused_too() -> None:
+    with pytest.raises(ShapeError, match="unsupported encoding 'x'"):
+        parse_svg(_declared("x", "utf-16"), "t.svg")
+
+
+def test_a_declaration_that_does_not_match_the_bytes_is_an_xml_error() -> None:
+    with pytest.raises(ShapeError, match="encoding specified in XML declaration is incorrect"):
+        parse_svg(_declared("UTF-16", "utf-8"), "t.svg")
+
+
+def test_an_unsupported_encoding_from_the_cli_is_exit_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    drawing = tmp_path / "e.svg"
+    drawing.write_bytes(_declared("x"))
+    out = tmp_path / "k.json"
+    with pytest.raises(SystemExit) as exit_info:
+        main(["render", "--svg", str(drawing), "-o", str(out)])
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [
+        f"afterimage-video: error: {drawing}: unsupported encoding 'x' in the XML declaration;"
+        " save the file as UTF-8 (UTF-8, UTF-16, ISO-8859-1 and US-ASCII are read)"
+    ]
+    assert not out.exists()
+
+
+# ---------------------------------------------------------------- malformed XML names the element
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (
+            f'{SVG_OPEN}\n<g>\n  <rect width="5" height="5"></svg>',
+            "t.svg line 3, column 32: not well-formed XML: mismatched tag:"
+            " </svg> closes <rect> opened at line 3, column 3",
+        ),
+        (
+            f'{SVG_OPEN}<g>\n<rect width="5" height="5"\n</g></svg>',
+            "t.svg line 3, column 1: not well-formed XML: not well-formed (invalid token)"
+            " in <rect> starting at line 2, column 1",
+        ),
+        (
+            f"{SVG_OPEN}\n<desc>caf\u00e9 &nbsp;</desc></svg>",
+            "t.svg line 2, column 12: not well-formed XML: undefined entity"
+            " inside <desc> opened at line 2, column 1",
+        ),
+        (
+            f"{SVG_OPEN}<g>",
+            "t.svg line 1, column 64: not well-formed XML: no element found"
+            " inside <g> opened at line 1, column 61",
+        ),
+    ],
+)
+def test_malformed_xml_names_the_element(text: str, message: str) -> None:
+    with pytest.raises(ShapeError) as raised:
+        _parse(text)
+    assert str(raised.value) == message
+
+
+def test_a_mismatched_tag_in_utf16_is_named_too() -> None:
+    # expat counts the byte-order mark as the first column.
+    data = f"{SVG_OPEN}<g><rect/></svg>".encode("utf-16")
+    with pytest.raises(ShapeError, match=r"</svg> closes <g> opened at line 1, column 62$"):
+        parse_svg(data, "t.svg")
