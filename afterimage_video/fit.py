@@ -75,6 +75,20 @@ def fit_scale(width: float, height: float, geometry: Geometry, fit: int | None, 
     return min(scales)
 
 
+def _checked_scale(scale: float, width: float, height: float, what: str) -> float:
+    """A scale that maps the drawing to finite cell coordinates, or an error saying why not."""
+    if not math.isfinite(width) or not math.isfinite(height):
+        message = f"{what} is too large to be scaled: its extent is {width:g} x {height:g} units"
+        raise FitError(message)
+    if not (0 < scale < math.inf):
+        message = (
+            f"{what} is too small to be scaled: its extent is {width:g} x {height:g} units;"
+            " draw it larger"
+        )
+        raise FitError(message)
+    return scale
+
+
 def whole_cells(extent_in_cells: float) -> int:
     # A hair of tolerance keeps exact sizes (e.g. 20.0 cells) from rounding up a cell.
     return max(1, math.ceil(extent_in_cells - 1e-9))
@@ -89,7 +103,10 @@ def place_drawing(
 ) -> Placement:
     """Scale and place a drawing with ink box (xmin, ymin, xmax, ymax), y pointing down."""
     xmin, ymin, xmax, ymax = bounds
-    scale = fit_scale(xmax - xmin, ymax - ymin, geometry, fit, what)
+    width, height = xmax - xmin, ymax - ymin
+    if not math.isfinite(width) or not math.isfinite(height):
+        _checked_scale(0.0, width, height, what)
+    scale = _checked_scale(fit_scale(width, height, geometry, fit, what), width, height, what)
     columns = whole_cells((xmax - xmin) * scale)
     rows = whole_cells((ymax - ymin) * scale)
     left, top = box_origin(columns, rows, geometry, offset, what)

@@ -67,7 +67,9 @@ class _FlattenPen(BasePen):  # type: ignore[misc]
 
     def _pieces(self, control: Sequence[Point]) -> int:
         length = sum(math.dist(a, b) for a, b in itertools.pairwise(control))
-        return max(1, min(MAX_PIECES, math.ceil(length / self.step)))
+        ratio = length / self.step
+        # Written so that an overflowing ratio (a hairline's tiny step) takes the most pieces.
+        return max(1, math.ceil(ratio)) if ratio < MAX_PIECES else MAX_PIECES
 
     def _curveToOne(self, pt1: Point, pt2: Point, pt3: Point) -> None:
         p0 = self._getCurrentPoint()

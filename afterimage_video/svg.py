@@ -35,6 +35,7 @@ from __future__ import annotations
 import codecs
 import math
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from xml.parsers import expat
@@ -63,6 +64,9 @@ MAX_BYTES = 4 * 1024 * 1024
 MAX_ELEMENTS = 10_000
 MAX_DEPTH = 64
 MAX_POINTS = 400_000
+# Coordinates, in user units and after transforms, lie within +-MAX_COORDINATE: two such
+# numbers never overflow when subtracted or summed, so a drawing's size is always finite.
+MAX_COORDINATE = 1e15
 
 CONTAINERS = frozenset({"g", "a"})
 SHAPES = frozenset({"path", "rect", "circle", "ellipse", "line", "polyline", "polygon"})
@@ -768,6 +772,19 @@ def _viewport(root: _Node, name: str) -> Viewport | None:
     return 0.0, 0.0, size[0], size[1]
 
 
+def _check_coordinates(ops: Sequence[PenOp], where: str, after: str) -> None:
+    """Every coordinate within +-MAX_COORDINATE (a NaN or an infinity is not)."""
+    for _, points in ops:
+        for x, y in points:
+            if not (abs(x) <= MAX_COORDINATE and abs(y) <= MAX_COORDINATE):
+                limit = f"{MAX_COORDINATE:.0e}".replace("e+", "e")
+                message = (
+                    f"{where}: a coordinate beyond +-{limit} user units{after};"
+                    " scale the drawing down"
+                )
+                raise ShapeError(message)
+
+
 def _shape(node: _Node, style: _Style, ctm: Transform, where: str, drawing: _Drawing) -> None:
     """A shape's fill, then its stroke (SVG's painting order), in the drawing's coordinates."""
     if not style.visible:
@@ -775,11 +792,13 @@ def _shape(node: _Node, style: _Style, ctm: Transform, where: str, drawing: _Dra
     ops = GEOMETRY[node.tag](node, where, drawing.viewport)
     if not ops:
         return
+    _check_coordinates(ops, where, "")
     fill = None
     if node.tag != "line" and style.fill_opacity > 0:
         fill = _colour_lightness(style.fill, where, "fill")
     if fill is not None:
         outline = Outline(record(ops, ctm), where, even_odd=style.even_odd)
+        _check_coordinates(outline.ops, where, " after transforms")
         first = not drawing.paints and drawing.canvas is None
         if first and node.tag == "rect" and drawing.covers_viewport(outline.ops):
             drawing.canvas = fill
@@ -800,7 +819,9 @@ def _shape(node: _Node, style: _Style, ctm: Transform, where: str, drawing: _Dra
                 " this stroke; simplify the drawing"
             )
             raise ShapeError(message)
-        drawing.add(Outline(record(outline_ops, ctm), f"{where} stroke", union=True), stroke)
+        stroked = Outline(record(outline_ops, ctm), f"{where} stroke", union=True)
+        _check_coordinates(stroked.ops, f"{where} stroke", " with its width and transforms")
+        drawing.add(stroked, stroke)
 
 
 def _walk(node: _Node, style: _Style, ctm: Transform, drawing: _Drawing) -> None:

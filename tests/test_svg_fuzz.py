@@ -136,6 +136,43 @@ def documents(draw: st.DrawFn) -> bytes:
     return data if cut is None else data[:cut]
 
 
+MAGNITUDES = st.one_of(
+    st.integers(-30, 30).map(str),
+    st.sampled_from(["1e308", "-1e308", "1e200", "1e-310", "1e-300", "0.001", "1e15", "-7.5"]),
+)
+SHAPE_GEOMETRY = {
+    "rect": ("x", "y", "width", "height", "rx"),
+    "circle": ("cx", "cy", "r"),
+    "ellipse": ("cx", "cy", "rx", "ry"),
+    "line": ("x1", "y1", "x2", "y2"),
+}
+
+
+@st.composite
+def plausible_shapes(draw: st.DrawFn) -> str:
+    """Shapes that parse, with numbers from tiny to nearly the float limit."""
+    tag = draw(st.sampled_from([*SHAPE_GEOMETRY, "path", "polygon"]))
+    if tag == "path":
+        numbers = draw(st.lists(MAGNITUDES, min_size=2, max_size=8))
+        geometry = f' d="M {" ".join(numbers[:2])} C {" ".join((numbers * 3)[:6])} Z"'
+    elif tag == "polygon":
+        geometry = f' points="{" ".join(draw(st.lists(MAGNITUDES, min_size=2, max_size=8)))}"'
+    else:
+        geometry = "".join(f' {key}="{draw(MAGNITUDES)}"' for key in SHAPE_GEOMETRY[tag])
+    paint = draw(st.sampled_from(['fill="white"', 'fill="#808080"', 'stroke="white"']))
+    width = draw(st.one_of(st.just(""), MAGNITUDES.map(lambda n: f' stroke-width="{n}"')))
+    shape = f"<{tag}{geometry} {paint}{width.replace('-', '')}/>"
+    if draw(st.booleans()):
+        shape = f'<g transform="{draw(TRANSFORMS)}">{shape}</g>'
+    return shape
+
+
+@st.composite
+def plausible_drawings(draw: st.DrawFn) -> bytes:
+    shapes = "".join(draw(st.lists(plausible_shapes(), min_size=1, max_size=3)))
+    return f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 20 16">{shapes}</svg>'.encode()
+
+
 def _outcome(data: bytes) -> SvgDrawing | None:
     try:
         return parse_svg(data, "f.svg")
@@ -162,7 +199,7 @@ def test_xml_ish_documents_are_a_drawing_or_a_shape_error(data: bytes) -> None:
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(documents(), st.sampled_from([None, 1, 7, 20]))
+@given(st.one_of(documents(), plausible_drawings()), st.sampled_from([None, 1, 7, 20]))
 def test_xml_ish_documents_become_a_target_or_a_shape_error(data: bytes, fit: int | None) -> None:
     """The whole way to the grid: fitting and rasterising too take any drawing or refuse it."""
     with tempfile.TemporaryDirectory() as folder:

@@ -333,3 +333,64 @@ def test_a_mismatched_tag_in_utf16_is_named_too() -> None:
     data = f"{SVG_OPEN}<g><rect/></svg>".encode("utf-16")
     with pytest.raises(ShapeError, match=r"</svg> closes <g> opened at line 1, column 62$"):
         parse_svg(data, "t.svg")
+
+
+# ---------------------------------------------------------------- coordinates
+
+
+@pytest.mark.parametrize(
+    ("body", "message"),
+    [
+        (
+            '<circle cx="5" cy="5" r="1e308" fill="white"/>',
+            "t.svg line 1: <circle>: a coordinate beyond +-1e15 user units; scale the drawing down",
+        ),
+        (
+            '<rect x="1e308" width="1e308" height="1" fill="white"/>',
+            "t.svg line 1: <rect>: a coordinate beyond +-1e15 user units; scale the drawing down",
+        ),
+        (
+            '<g transform="scale(1e10)"><rect width="1e10" height="1" fill="white"/></g>',
+            "t.svg line 1: <rect>: a coordinate beyond +-1e15 user units after transforms;"
+            " scale the drawing down",
+        ),
+        (
+            '<path d="M0 0 L 1 1" stroke="white" stroke-width="1e308"/>',
+            "t.svg line 1: <path> stroke: a coordinate beyond +-1e15 user units with its width"
+            " and transforms; scale the drawing down",
+        ),
+    ],
+)
+def test_coordinates_too_large_to_sum_are_refused_naming_the_element(
+    body: str, message: str
+) -> None:
+    with pytest.raises(ShapeError) as raised:
+        _parse(f"{SVG_OPEN}{body}</svg>")
+    assert str(raised.value) == message
+
+
+def test_coordinates_at_the_limit_are_drawn(tmp_path: Path) -> None:
+    # Two shapes 2e15 apart: each coordinate within the limit, their distance finite.
+    body = '<rect x="-1e15" width="1e14" height="1e14" fill="white"/>'
+    body += '<rect x="9e14" width="1e14" height="1e14" fill="white"/>'
+    ranks = target_grid(SvgTarget(write_svg(tmp_path, body), fit=20), SMALL, 2)
+    assert (ranks[:, 0] == 2).any() and (ranks[:, -1] == 2).any()
+
+
+@pytest.mark.parametrize(
+    "body",
+    [
+        '<rect width="1e-310" height="1e-310" fill="white"/>',
+        '<path d="M 0 0 L 1e-310 1e-310" stroke="white" stroke-width="1e-310"/>',
+    ],
+)
+def test_a_drawing_too_small_to_scale_is_refused(tmp_path: Path, body: str) -> None:
+    with pytest.raises(ShapeError, match=r"too small to be scaled|draws nothing"):
+        target_grid(SvgTarget(write_svg(tmp_path, body)), SMALL, 2)
+
+
+def test_a_curved_hairline_stroke_is_flattened_without_overflow(tmp_path: Path) -> None:
+    # Half the width is the flattening step: 30 units / 5e-309 overflows to infinity.
+    body = '<path d="M 0 0 C 5 10 15 10 20 0" fill="none" stroke="white" stroke-width="1e-308"/>'
+    with pytest.raises(ShapeError, match=r"covers no cell|draws nothing"):
+        target_grid(SvgTarget(write_svg(tmp_path, body)), SMALL, 2)
