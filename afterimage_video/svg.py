@@ -43,8 +43,8 @@ from xml.parsers import expat
 from fontTools.misc.transform import Transform
 from fontTools.pens.recordingPen import RecordingPen
 from fontTools.svgLib.path import parse_path
-from PIL import ImageColor
 
+from .csscolour import parse_colour
 from .errors import ShapeError
 from .lightness import rgb_lightness
 from .raster import (
@@ -457,9 +457,9 @@ def parse_transform(text: str, where: str) -> Transform:
 
 
 def _colour_lightness(text: str, where: str, what: str) -> float | None:
-    """A flat colour's lightness, None for none/transparent."""
+    """A flat colour's lightness, None for none, transparent or alpha 0 (see :mod:`csscolour`)."""
     value = text.strip()
-    if value.lower() in ("none", "transparent"):
+    if value.lower() == "none":
         return None
     if value.lower().startswith("url("):
         message = (
@@ -467,17 +467,19 @@ def _colour_lightness(text: str, where: str, what: str) -> float | None:
             " a level is a flat colour"
         )
         raise ShapeError(message)
-    try:
-        rgb = ImageColor.getrgb(value)
-    except ValueError:
-        message = f"{where}: {what} {_short(value)!r} is not a colour"
-        raise ShapeError(message) from None
-    if len(rgb) == 4 and rgb[3] == 0:
-        return None
-    if len(rgb) == 4 and rgb[3] < 255:
-        message = f"{where}: {what} {value!r} is partly transparent; use a flat colour"
+    colour = parse_colour(value)
+    if colour is None:
+        message = (
+            f"{where}: {what} {_short(value)!r} is not a colour (a name, #rgb, #rrggbb,"
+            " rgb(), rgba(), hsl() or hsla())"
+        )
         raise ShapeError(message)
-    return rgb_lightness(rgb[0], rgb[1], rgb[2])
+    if colour.alpha == 0:
+        return None
+    if colour.alpha < 1:
+        message = f"{where}: {what} {_short(value)!r} is partly transparent; use a flat colour"
+        raise ShapeError(message)
+    return rgb_lightness(colour.red, colour.green, colour.blue)
 
 
 def _opacity(text: str, where: str, what: str) -> float:
