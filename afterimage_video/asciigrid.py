@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ShapeError
-from .fit import Offset, box_origin
+from .fit import Offset, box_origin, misfit_hint
 from .grid import Geometry
 from .layer import Grid, Layer, Mask
 from .sourcefile import read_limited
@@ -100,7 +100,12 @@ def grid_layer(
     """The block placed on the grid (see module doc)."""
     block, in_shape = grid_block(lines, name, legend, levels, background)
     rows, columns = block.shape
-    left, top = box_origin(columns, rows, geometry, offset, name)
+    larger = (
+        "an ASCII grid is not scaled: use a smaller --square (more cells) or a grid of"
+        " fewer columns or rows"
+    )
+    hint = misfit_hint(columns, rows, geometry, larger)
+    left, top = box_origin(columns, rows, geometry, offset, name, hint)
     ranks = np.full(geometry.shape, background, dtype=np.int64)
     drawn = np.zeros(geometry.shape, dtype=np.bool_)
     ranks[top : top + rows, left : left + columns] = block

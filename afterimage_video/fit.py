@@ -59,6 +59,24 @@ def box_origin(
     return left, top
 
 
+def misfit_hint(columns: int, rows: int, geometry: Geometry, larger_than_grid: str) -> str:
+    """What to change when a box reaches past the grid: it is larger than the grid, or moved."""
+    if columns > geometry.columns or rows > geometry.rows:
+        return larger_than_grid
+    return "use a smaller --offset"
+
+
+def no_cell_hint(fit: int | None) -> str:
+    """What to change when a drawing covers no cell at its fit."""
+    if fit is None:
+        # The default fit is already as large as the grid allows.
+        return (
+            "the drawing is too thin for the grid even filling it: draw thicker lines or use"
+            " a smaller --square"
+        )
+    return f"use a --fit larger than {fit}, draw thicker lines or use a smaller --square"
+
+
 def fit_scale(width: float, height: float, geometry: Geometry, fit: int | None, what: str) -> float:
     """Cells per drawing unit for a drawing of this size."""
     if width <= 0 and height <= 0:
@@ -109,5 +127,7 @@ def place_drawing(
     scale = _checked_scale(fit_scale(width, height, geometry, fit, what), width, height, what)
     columns = whole_cells((xmax - xmin) * scale)
     rows = whole_cells((ymax - ymin) * scale)
-    left, top = box_origin(columns, rows, geometry, offset, what)
+    larger = "use a smaller --fit or a smaller --square (more cells)"
+    hint = misfit_hint(columns, rows, geometry, larger)
+    left, top = box_origin(columns, rows, geometry, offset, what, hint)
     return Placement(scale, xmin, ymin, left, top, columns, rows)

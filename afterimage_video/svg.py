@@ -95,6 +95,20 @@ NOT_DRAWN = frozenset(
         "cursor",
     }
 )
+# What to do with an element that is not drawn here, in words an editor's menus use.
+UNSUPPORTED_ADVICE = {
+    "svg": (
+        "remove the inner <svg> wrapper, or replace it with a <g> (a transform="
+        '"translate(x, y)" for its x and y, and its viewBox scale if it has one)'
+    ),
+    "text": "convert the text to paths (Inkscape: Path > Object to Path)",
+    "tspan": "convert the text to paths (Inkscape: Path > Object to Path)",
+    "textPath": "convert the text to paths (Inkscape: Path > Object to Path)",
+    "use": ("replace it with a copy of what it refers to (Inkscape: Edit > Clone > Unlink Clone)"),
+    "image": "remove it (a bitmap is a target of its own: --image FILE)",
+    "foreignObject": "remove it",
+    "switch": "remove the <switch> wrapper, keeping the one child to draw",
+}
 INHERITED = (
     "fill",
     "fill-rule",
@@ -841,7 +855,8 @@ def _walk(node: _Node, style: _Style, ctm: Transform, drawing: _Drawing) -> None
             continue
         if child.tag not in CONTAINERS and child.tag not in SHAPES:
             supported = ", ".join(sorted(CONTAINERS | SHAPES))
-            message = f"{where} is not supported (convert it to paths); supported: {supported}"
+            advice = UNSUPPORTED_ADVICE.get(child.tag, "remove it or convert it to paths")
+            message = f"{where} is not supported: {advice}; supported: {supported}"
             raise ShapeError(message)
         declared = _declarations(child, where)
         if _hidden(declared, where):

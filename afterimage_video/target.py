@@ -29,7 +29,7 @@ import numpy as np
 from .asciigrid import BACKGROUND, DEFAULT_LEGEND, LegendValue, grid_layer, read_grid_file
 from .bitmap import picture_layer, read_picture
 from .errors import FitError, ShapeError
-from .fit import NO_OFFSET, Offset, place_drawing
+from .fit import NO_OFFSET, Offset, no_cell_hint, place_drawing
 from .grid import Geometry
 from .layer import Grid, Layer, uniform_level
 from .lightness import nearest_level
@@ -180,7 +180,7 @@ def _svg_layer(spec: SvgTarget, geometry: Geometry, levels: int) -> Layer:
     placement = place_drawing(bounds, geometry, spec.fit, spec.offset, spec.label)
     layer = paint_cells(paints, placement, geometry, levels, background)
     if not layer.drawn.any():
-        message = f"{spec.label} covers no cell at this size; use a larger --fit"
+        message = f"{spec.label} covers no cell: {no_cell_hint(spec.fit)}"
         raise FitError(message)
     return layer
 

@@ -97,3 +97,23 @@ def test_not_utf8(tmp_path: Path) -> None:
 def test_a_uniform_grid_is_allowed() -> None:
     # The paper's all-a1 / all-a2 calibration patterns (Section 2.4.1) are uniform on purpose.
     assert parse_rank_grid("22\n22\n", "t").tolist() == [[2, 2], [2, 2]]
+
+
+def test_a_grid_too_large_is_told_that_grids_are_not_scaled(tmp_path: Path) -> None:
+    path = tmp_path / "wide.txt"
+    path.write_text("1" * 21, encoding="utf-8")
+    with pytest.raises(FitError) as raised:
+        target_grid(GridTarget(path), SMALL, 2)
+    message = str(raised.value)
+    assert message.endswith(
+        ": an ASCII grid is not scaled: use a smaller --square (more cells) or a grid of"
+        " fewer columns or rows"
+    )
+    assert "--fit" not in message
+
+
+def test_a_grid_moved_off_the_image_is_told_to_move_less(tmp_path: Path) -> None:
+    path = tmp_path / "small.txt"
+    path.write_text("11\n11\n", encoding="utf-8")
+    with pytest.raises(FitError, match=r"reaches past the grid .*: use a smaller --offset$"):
+        target_grid(GridTarget(path, offset=(10, 0)), SMALL, 2)

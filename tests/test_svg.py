@@ -400,3 +400,62 @@ def test_units_convert_at_96_per_inch(tmp_path: Path) -> None:
     ys = sorted({round(p[1], 6) for _, args in drawing.paints[0].outline.ops for p in args})
     assert xs == [48.0, round(48 + 96 / 2.54, 6)]
     assert ys == [round(96 / 2.54, 6), round(96 / 2.54 + 16, 6)]
+
+
+# ---------------------------------------------------------------- advice in misfit errors
+
+
+def test_a_hairline_at_the_default_fit_is_too_thin_for_the_grid(tmp_path: Path) -> None:
+    # The default fit is already the largest one, so a larger --fit is no advice.
+    path = write_svg(tmp_path, '<rect width="10" height="0.0001" fill="white"/>')
+    with pytest.raises(FitError) as raised:
+        target_grid(SvgTarget(path), SMALL, 2)
+    assert str(raised.value) == (
+        f"SVG {path} covers no cell: the drawing is too thin for the grid even filling it:"
+        " draw thicker lines or use a smaller --square"
+    )
+    assert "--fit" not in str(raised.value)
+
+
+def test_a_hairline_at_a_fit_of_n_may_take_a_larger_fit(tmp_path: Path) -> None:
+    path = write_svg(tmp_path, '<rect width="10" height="0.01" fill="white"/>')
+    with pytest.raises(FitError, match=r"covers no cell: use a --fit larger than 10, draw"):
+        target_grid(SvgTarget(path, fit=10), SMALL, 2)
+
+
+def test_a_drawing_larger_than_the_grid_and_one_moved_off_it_get_their_own_advice(
+    tmp_path: Path,
+) -> None:
+    path = write_svg(tmp_path, '<rect width="4" height="4" fill="white"/>')
+    with pytest.raises(FitError, match=r"past the grid .*: use a smaller --fit or a smaller"):
+        target_grid(SvgTarget(path, fit=17), SMALL, 2)
+    with pytest.raises(FitError, match=r"past the grid .*: use a smaller --offset$"):
+        target_grid(SvgTarget(path, fit=4, offset=(9, 0)), SMALL, 2)
+    # At the default fit only an offset can push a drawing off the grid.
+    with pytest.raises(FitError, match=r": use a smaller --offset$"):
+        target_grid(SvgTarget(path, offset=(0, 3)), SMALL, 2)
+
+
+@pytest.mark.parametrize(
+    ("body", "advice"),
+    [
+        (
+            '<svg x="2" y="2" width="4" height="4"><rect width="2" height="2"/></svg>',
+            "<svg> is not supported: remove the inner <svg> wrapper, or replace it with a <g>"
+            ' (a transform="translate(x, y)" for its x and y, and its viewBox scale if it'
+            " has one)",
+        ),
+        ('<text x="1" y="1">hi</text>', "<text> is not supported: convert the text to paths"),
+        ('<use href="#a"/>', "<use> is not supported: replace it with a copy of what it"),
+        ('<image href="a.png"/>', "<image> is not supported: remove it (a bitmap is a target"),
+        ("<blink/>", "<blink> is not supported: remove it or convert it to paths"),
+    ],
+)
+def test_unsupported_elements_say_what_to_do(body: str, advice: str) -> None:
+    svg_text = f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 20 16">{body}</svg>'
+    with pytest.raises(ShapeError) as raised:
+        parse_svg(svg_text.encode(), "t.svg")
+    assert str(raised.value).startswith(f"t.svg line 1: {advice}")
+    assert str(raised.value).endswith(
+        "; supported: a, circle, ellipse, g, line, path, polygon, polyline, rect"
+    )

@@ -146,7 +146,7 @@ def test_compressed_svg_is_refused() -> None:
         ('<g clip-path="url(#c)"><rect width="2" height="2"/></g>', r"<g>: clip-path"),
         ('<line x2="5" stroke="red" stroke-dasharray="2 1"/>', r"<line>: stroke-dasharray"),
         ('<rect width="2" height="2" fill-rule="odd"/>', r"<rect>: fill-rule='odd'; use one"),
-        ('<text x="1" y="1">hi</text>', r"line 2: <text> is not supported \(convert it to paths\)"),
+        ('<text x="1" y="1">hi</text>', r"line 2: <text> is not supported: convert the text"),
         ('<use href="#a"/>', r"<use> is not supported"),
         ('<image href="http://example.com/a.png"/>', r"<image> is not supported"),
         ("<style>rect { fill: red }</style>", r"line 2: <style>: CSS style sheets"),
