@@ -333,11 +333,11 @@ def _letter_height(entry: Mapping[str, Any], where: str) -> float:
 
 
 def _fit(entry: Mapping[str, Any], where: str) -> int | None:
-    value = entry.get("fit", "grid")
-    if value == "grid":
+    value = entry.get("fit", "cells")
+    if value in ("cells", "grid"):
         return None
     if not _is_int(value) or value < 1:
-        message = f"{where}: 'fit' must be \"grid\" or a whole number of cells >= 1, not {value!r}"
+        message = f"{where}: 'fit' must be \"cells\" or a whole number of cells >= 1, not {value!r}"
         raise ShapeError(message)
     return int(value)
 

@@ -56,11 +56,11 @@ class TargetAction(argparse.Action):
 
 
 def parse_fit(text: str) -> int | None:
-    """'grid' (fit the grid, leaving a margin) or N, the drawing's larger side in cells."""
-    if text == "grid":
+    """'cells' (fit the grid of cells, leaving a margin; 'grid' too) or N, the larger side."""
+    if text in ("cells", "grid"):
         return None
     if not text.isdigit() or int(text) < 1:
-        message = f"{text!r}: give 'grid' or a whole number of cells >= 1"
+        message = f"{text!r}: give 'cells' or a whole number of cells >= 1"
         raise argparse.ArgumentTypeError(message)
     return int(text)
 
@@ -141,8 +141,9 @@ def add_target_options(parser: argparse.ArgumentParser) -> None:
         "--fit",
         type=parse_fit,
         default=None,
-        metavar="grid|N",
-        help="--svg/--image size: 'grid' (default) fills the grid but a 2-cell margin;"
+        metavar="cells|N",
+        help="--svg/--image size: 'cells' (default; 'grid' too) fills the grid of cells but"
+        " a 2-cell margin;"
         " N makes the larger side N cells",
     )
     add(

@@ -65,6 +65,20 @@ def test_the_order_is_the_order_given_not_by_kind() -> None:
     assert specs[2] == ImageTarget(Path("b.png"))
 
 
+@pytest.mark.parametrize(("fit", "expected"), [("cells", None), ("grid", None), ("7", 7)])
+def test_fit_cells_fits_the_grid_of_cells_and_grid_is_its_synonym(
+    fit: str, expected: int | None
+) -> None:
+    args = build_parser().parse_args(["render", "--svg", "a.svg", "--fit", fit])
+    assert targets_from_options(args) == (SvgTarget(Path("a.svg"), expected),)
+
+
+def test_the_help_names_fit_cells(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["render", "--help"])
+    assert "--fit cells|N" in capsys.readouterr().out
+
+
 def test_options_apply_to_their_kinds() -> None:
     args = build_parser().parse_args(
         [
@@ -136,7 +150,7 @@ def test_a_logo_is_in_the_target_but_not_in_the_bias(tmp_path: Path) -> None:
         (["--pattern", "dots"], "--pattern 'dots': unknown pattern 'dots'"),
         (["--pattern", "checkerboard:two"], "cannot read 'two'"),
         (["--pattern", "stripes:2:2"], "cannot read '2'"),
-        (["--svg", "a.svg", "--fit", "0"], "argument --fit: '0': give 'grid' or a whole number"),
+        (["--svg", "a.svg", "--fit", "0"], "argument --fit: '0': give 'cells' or a whole number"),
         (["--svg", "a.svg", "--offset", "3"], "argument --offset: '3': give COLUMNS,ROWS"),
         (["--image", "a.png", "--thresholds", "x"], "argument --thresholds: 'x'"),
         (["--image", "a.png", "--thresholds", "0.7,0.2"], "must rise strictly"),

@@ -44,6 +44,8 @@ def test_video_example_two_checkerboard_with_symbol() -> None:
             SvgTarget(BASE / "art/logo.svg", 12, (-2, 3), 2, 1),
         ),
         ({"svg": "/abs/logo.svg", "fit": "grid"}, SvgTarget(Path("/abs/logo.svg"))),
+        ({"svg": "/abs/logo.svg", "fit": "cells"}, SvgTarget(Path("/abs/logo.svg"))),
+        ({"image": "/abs/a.png", "fit": "cells"}, ImageTarget(Path("/abs/a.png"))),
         (
             {"image": "drawing.png", "thresholds": [0.3, 0.6], "fit": 20},
             ImageTarget(BASE / "drawing.png", 20, thresholds=(0.3, 0.6)),
@@ -97,7 +99,7 @@ def test_entries(table: dict[str, Any], expected: object) -> None:
         ({"text": 3}, "'text' must be a string"),
         ({"text": "hi", "font": 7}, "'font' must be a non-empty string"),
         ({"svg": ""}, "'svg' must be a non-empty string"),
-        ({"svg": "a.svg", "fit": 0}, "'fit' must be \"grid\" or a whole number"),
+        ({"svg": "a.svg", "fit": 0}, "'fit' must be \"cells\" or a whole number"),
         ({"svg": "a.svg", "fit": 2.5}, "'fit' must be"),
         ({"svg": "a.svg", "offset": [1]}, "'offset' must be \\[columns, rows\\]"),
         ({"svg": "a.svg", "offset": [1, "2"]}, "'offset' must be"),
