@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from .asciigrid import BACKGROUND, DEFAULT_LEGEND, LegendValue, grid_layer, read_grid_file
+from .asciigrid import BACKGROUND, LegendValue, grid_file_layer
 from .bitmap import picture_layer, read_picture
 from .errors import FitError, ShapeError
 from .fit import NO_OFFSET, Offset, no_cell_hint, place_drawing
@@ -201,9 +201,8 @@ def _image_layer(spec: ImageTarget, geometry: Geometry, levels: int) -> Layer:
 
 def _grid_layer(spec: GridTarget, geometry: Geometry, levels: int) -> Layer:
     background = _checked_level(spec.background, 1, levels, f"{spec.label}: background")
-    legend = DEFAULT_LEGEND if spec.legend is None else dict(spec.legend)
-    lines = read_grid_file(spec.path)
-    return grid_layer(lines, str(spec.path), legend, geometry, levels, background, spec.offset)
+    legend = None if spec.legend is None else dict(spec.legend)
+    return grid_file_layer(spec.path, legend, geometry, levels, background, spec.offset)
 
 
 def _pattern_layer(spec: PatternTarget, geometry: Geometry, levels: int) -> Layer:

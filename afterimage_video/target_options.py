@@ -29,7 +29,7 @@ TARGET_OPTIONS = (
     ("--text", "text", "WORD", "a word"),
     ("--svg", "svg", "FILE", "an SVG drawing; fill greys/colours pick levels by lightness"),
     ("--image", "image", "FILE", "a bitmap (PNG, JPEG, ...); greys quantised to the levels"),
-    ("--grid", "grid", "FILE", "an ASCII grid: digits 1-9 are ranks, '.' and ' ' background"),
+    ("--grid", "grid", "FILE", "an ASCII grid: digits 1-9 or the file's 'legend:' lines"),
     (
         "--pattern",
         "pattern",

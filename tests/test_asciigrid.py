@@ -9,6 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
+from PIL import Image
 from shapes_helpers import SMALL
 
 from afterimage_video.asciigrid import BACKGROUND, format_grid, parse_rank_grid
@@ -117,3 +118,114 @@ def test_a_grid_moved_off_the_image_is_told_to_move_less(tmp_path: Path) -> None
     path.write_text("11\n11\n", encoding="utf-8")
     with pytest.raises(FitError, match=r"reaches past the grid .*: use a smaller --offset$"):
         target_grid(GridTarget(path, offset=(10, 0)), SMALL, 2)
+
+
+# ---------------------------------------------------------------- a grid file's own legend
+
+SHAPE = "legend: # = 2, o = 3, . = background\n.#.\n#o#\n"
+
+
+def _block(layer_ranks: np.ndarray, rows: slice, columns: slice) -> list[list[int]]:
+    return layer_ranks[rows, columns].tolist()
+
+
+def test_a_file_carries_its_own_legend(tmp_path: Path) -> None:
+    path = tmp_path / "shape.txt"
+    path.write_text(SHAPE, encoding="utf-8")
+    layer = target_layer(GridTarget(path), SMALL, 3)
+    # A 3 x 2 block: columns 10 - 1 .. 11, rows 8 - 1 .. 8.
+    assert _block(layer.ranks, slice(7, 9), slice(9, 12)) == [[1, 2, 1], [2, 3, 2]]
+    assert layer.drawn.sum() == 4 and (layer.ranks != 1).sum() == 4
+
+
+def test_a_preset_legend_overrides_the_files(tmp_path: Path) -> None:
+    path = tmp_path / "shape.txt"
+    path.write_text(SHAPE, encoding="utf-8")
+    legend = (("#", 3), ("o", BACKGROUND), (".", 2))
+    layer = target_layer(GridTarget(path, legend=legend), SMALL, 3)
+    assert _block(layer.ranks, slice(7, 9), slice(9, 12)) == [[2, 3, 2], [3, 1, 3]]
+
+
+def test_quoted_characters_and_several_legend_lines(tmp_path: Path) -> None:
+    path = tmp_path / "quoted.txt"
+    path.write_text("legend: ',' = 2, '=' = 3\nlegend: ' ' = background, \"'\" = 2\n,= '\n")
+    layer = target_layer(GridTarget(path), SMALL, 3)
+    assert _block(layer.ranks, slice(8, 9), slice(8, 12)) == [[2, 3, 1, 2]]
+
+
+def test_digits_are_not_in_a_legend_of_ones_own(tmp_path: Path) -> None:
+    path = tmp_path / "shape.txt"
+    path.write_text("legend: # = 2\n#1\n", encoding="utf-8")
+    with pytest.raises(ShapeError, match=r"shape.txt line 2, column 2: '1' is not in the legend"):
+        target_grid(GridTarget(path), SMALL, 2)
+
+
+def test_short_lines_are_background_whatever_the_legend(tmp_path: Path) -> None:
+    path = tmp_path / "ragged.txt"
+    path.write_text("legend: # = 2\n###\n#\n", encoding="utf-8")
+    layer = target_layer(GridTarget(path), SMALL, 2)
+    assert _block(layer.ranks, slice(7, 9), slice(9, 12)) == [[2, 2, 2], [2, 1, 1]]
+
+
+@pytest.mark.parametrize(
+    ("text", "match"),
+    [
+        ("legend: # = 2\n#x\n", r"bad.txt line 2, column 2: 'x' is not in the legend \('#'\)"),
+        ("legend: # = 0\n#\n", r"bad.txt line 1: legend '#' = '0': give a level >= 1"),
+        ("legend: # = light\n#\n", r"line 1: legend '#' = 'light': give a level >= 1 or"),
+        ("legend: # 2\n#\n", r"line 1: cannot read the legend at '# 2'"),
+        ("legend: ## = 2\n#\n", r"line 1: cannot read the legend at '## = 2'"),
+        ("legend:\n#\n", r"bad.txt line 1: an empty legend"),
+        ("legend: # = 2\nlegend: # = 3\n#\n", r"line 2: the legend gives '#' twice"),
+        ("legend: # = 2\n#\nlegend: o = 3\n", r"line 3: legend lines come before the grid's rows"),
+        ("legend: # = 2\n", r"bad.txt: the grid is empty"),
+        ("legend: # = 5\n#\n", r"line 2, column 1: '#' stands for level 5, outside 1..3"),
+    ],
+)
+def test_legend_errors_name_the_line(tmp_path: Path, text: str, match: str) -> None:
+    path = tmp_path / "bad.txt"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(ShapeError, match=match):
+        target_grid(GridTarget(path), SMALL, 3)
+
+
+def test_a_legend_grid_from_the_command_line(
+    tmp_path: Path,
+    run_cli,  # type: ignore[no-untyped-def]
+) -> None:
+    path = tmp_path / "shape.txt"
+    path.write_text(SHAPE, encoding="utf-8")
+    out = tmp_path / "out.json"
+    stills = tmp_path / "stills"
+    status, _, err = run_cli(
+        "render", "--grid", path, "--rules", "f3", "--stills", stills, "-o", out
+    )
+    assert status == 0, err
+    target = np.asarray(Image.open(stills / "target-1.png"))
+    # 800 x 600 at m = 25: the crosshair at (400, 300); the block's '#o#' row is the row
+    # below it, columns 15..17, so the 'o' (a3, white) cell spans x 400..424, y 300..324.
+    assert target[312, 412].tolist() == [255, 255, 255]
+    assert target[312, 387].tolist() == [128, 128, 128]  # '#', a2 of three levels
+    assert target[287, 387].tolist() == [0, 0, 0]  # '.', the background a1
+
+
+def test_a_legend_grid_in_a_preset_with_and_without_a_legend_table(
+    tmp_path: Path,
+    run_cli,  # type: ignore[no-untyped-def]
+) -> None:
+    (tmp_path / "shape.txt").write_text(SHAPE, encoding="utf-8")
+    for name, entry, expected in (
+        ("own", '{grid = "shape.txt"}', [255, 255, 255]),
+        (
+            "over",
+            '{grid = "shape.txt", legend = {"#" = 2, "o" = 1, "." = "background"}}',
+            [0, 0, 0],
+        ),
+    ):
+        preset = tmp_path / f"{name}.toml"
+        preset.write_text(f'title = "t"\nrules = "f3"\ntargets = [{entry}]\n', encoding="utf-8")
+        stills = tmp_path / name
+        status, _, err = run_cli("render", preset, "--stills", stills, "-o", tmp_path / "o.json")
+        assert status == 0, err
+        target = np.asarray(Image.open(stills / "target-1.png"))
+        assert target[312, 412].tolist() == expected
