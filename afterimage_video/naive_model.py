@@ -21,7 +21,9 @@ every constraint.
 
 from __future__ import annotations
 
+import bisect
 import itertools
+import math
 from dataclasses import dataclass
 
 from .errors import RuleSetError
@@ -67,11 +69,17 @@ class LevelRange:
         return f"a{self.rank} in {low}, {high}"
 
 
+# A rule set that contradicts the model everywhere can have millions of contradicting
+# pairs of pairs; the first ones name the problem, the rest are counted.
+MAX_LISTED = 100
+
+
 @dataclass(frozen=True)
 class ModelCheck:
-    contradictions: tuple[Contradiction, ...]
+    contradictions: tuple[Contradiction, ...]  # the first MAX_LISTED, in the order of the pairs
     ranges: tuple[LevelRange, ...]
     witness: tuple[float, ...] | None  # values a_1 < ... < a_|A| meeting every constraint
+    unlisted: int = 0  # how many contradictions there are beyond those listed
 
     @property
     def consistent(self) -> bool:
@@ -110,54 +118,159 @@ def _why(pair: Pair) -> str:
     return f"{a} > {t} (bias darker than trigger)"
 
 
-def prop1_contradictions(rules: RuleSet) -> list[Contradiction]:
-    """Pairs with one trigger whose lighter bias does not give a strictly darker level."""
-    found = []
-    for first, second in itertools.combinations(rules.pairs, 2):
-        if first.trigger != second.trigger or first.bias == second.bias:
+def _prop1_message(lighter: Pair, darker: Pair) -> str:
+    if lighter.rank == darker.rank:
+        clash = f"but both give a{lighter.rank}"
+    else:
+        clash = f"but a{lighter.rank} is lighter than a{darker.rank}"
+    return (
+        f"pairs {describe_pair(lighter)} and {describe_pair(darker)} break Prop. 1: with"
+        f" the same trigger {_number(lighter.trigger)}, the lighter bias"
+        f" {_number(lighter.bias)} must give a strictly darker afterimage than bias"
+        f" {_number(darker.bias)}, {clash}"
+    )
+
+
+class _Counts:
+    """A Fenwick tree over levels 1..size: add one at a level, count those at or above one."""
+
+    def __init__(self, size: int) -> None:
+        self.tree = [0] * (size + 1)
+
+    def add(self, rank: int) -> None:
+        while rank < len(self.tree):
+            self.tree[rank] += 1
+            rank += rank & -rank
+
+    def up_to(self, rank: int) -> int:
+        total = 0
+        while rank > 0:
+            total += self.tree[rank]
+            rank -= rank & -rank
+        return total
+
+
+def _by_trigger(rules: RuleSet) -> dict[float, list[int]]:
+    groups: dict[float, list[int]] = {}
+    for index, pair in enumerate(rules.pairs):
+        groups.setdefault(pair.trigger, []).append(index)
+    return groups
+
+
+def _breaks_prop1(first: Pair, second: Pair) -> tuple[Pair, Pair] | None:
+    """(lighter, darker) if two pairs with one trigger break Prop. 1, else None."""
+    if first.trigger != second.trigger or first.bias == second.bias:
+        return None
+    lighter, darker = (first, second) if first.bias > second.bias else (second, first)
+    return None if lighter.rank < darker.rank else (lighter, darker)
+
+
+def _prop1_count(rules: RuleSet, indices: list[int]) -> int:
+    """How many two pairs of one trigger's group break Prop. 1: for each bias, dark to light,
+    the pairs of darker biases whose level is at or below its own."""
+    counts = _Counts(rules.levels)
+    total = 0
+    ordered = sorted((rules.pairs[index] for index in indices), key=lambda pair: pair.bias)
+    for _, same_bias in itertools.groupby(ordered, key=lambda pair: pair.bias):
+        run = list(same_bias)
+        total += sum(counts.up_to(pair.rank) for pair in run)
+        for pair in run:
+            counts.add(pair.rank)
+    return total
+
+
+def prop1_contradictions(rules: RuleSet, limit: int | None = None) -> list[Contradiction]:
+    """Pairs with one trigger whose lighter bias does not give a strictly darker level.
+
+    In the order of the pairs in the list (first pair, then second), as comparing
+    every two pairs would give them, at most `limit` of them. Only pairs that
+    share a trigger can clash, so each pair is compared with its own trigger's
+    pairs, and only in the groups that :func:`prop1_count` finds clashes in.
+    """
+    groups = _by_trigger(rules)
+    clashing = {t for t, indices in groups.items() if _prop1_count(rules, indices) > 0}
+    found: list[Contradiction] = []
+    for i, first in enumerate(rules.pairs):
+        if first.trigger not in clashing:
             continue
-        lighter, darker = (first, second) if first.bias > second.bias else (second, first)
-        if lighter.rank < darker.rank:
-            continue
-        if lighter.rank == darker.rank:
-            clash = f"but both give a{lighter.rank}"
-        else:
-            clash = f"but a{lighter.rank} is lighter than a{darker.rank}"
-        message = (
-            f"pairs {describe_pair(lighter)} and {describe_pair(darker)} break Prop. 1: with"
-            f" the same trigger {_number(lighter.trigger)}, the lighter bias"
-            f" {_number(lighter.bias)} must give a strictly darker afterimage than bias"
-            f" {_number(darker.bias)}, {clash}"
-        )
-        found.append(Contradiction("Prop. 1", (lighter, darker), message))
+        for j in groups[first.trigger]:
+            if limit is not None and len(found) >= limit:
+                return found
+            broken = _breaks_prop1(first, rules.pairs[j]) if j > i else None
+            if broken is not None:
+                found.append(Contradiction("Prop. 1", broken, _prop1_message(*broken)))
     return found
 
 
-def _clashes(low: Bound, high: Bound) -> bool:
-    if low.rank > high.rank or low.pair == high.pair:
-        return False
-    if low.rank < high.rank:
-        return low.value >= high.value  # a_i >= low, a_j <= high, a_i < a_j
-    return low.value > high.value or (low.value == high.value and (low.strict or high.strict))
+def prop1_count(rules: RuleSet) -> int:
+    """How many two pairs break Prop. 1 (each group of one trigger sorted by bias once)."""
+    return sum(_prop1_count(rules, indices) for indices in _by_trigger(rules).values())
 
 
-def bound_contradictions(rules: RuleSet) -> list[Contradiction]:
-    """A lower bound on some level at or above an upper bound on the same or a lighter level."""
-    found = []
+def _bound_message(low: Bound, high: Bound) -> str:
+    if low.rank == high.rank:
+        order = f"which no single value of a{low.rank} meets"
+    else:
+        order = f"but a{low.rank} < a{high.rank}"
+    return (
+        f"pairs {describe_pair(low.pair)} and {describe_pair(high.pair)} contradict"
+        f" Section 2.3: the model needs {_why(low.pair)} and {_why(high.pair)}, {order}"
+    )
+
+
+def bound_contradictions(rules: RuleSet, limit: int | None = None) -> list[Contradiction]:
+    """A lower bound on some level above an upper bound on the same or a lighter level.
+
+    Two pairs with one trigger whose bounds clash also break Prop. 1, and are
+    left to it (:func:`prop1_contradictions`); between two triggers the clash
+    is a lower bound on a_i strictly above an upper bound on some a_j, j >= i.
+    In the order of the pairs, lower bound first, at most `limit` of them; each
+    level's upper bounds are sorted by value once, so a lower bound's clashes
+    are prefixes found by bisection.
+    """
+    highs = upper_bounds(rules)
+    by_rank: dict[int, list[tuple[float, int]]] = {}
+    for order, high in enumerate(highs):
+        by_rank.setdefault(high.rank, []).append((high.value, order))
+    for entries in by_rank.values():
+        entries.sort()
+    ranks = sorted(by_rank)
+    lowest_from: dict[int, float] = {}  # the smallest upper bound on level r or a lighter one
+    smallest = math.inf
+    for rank in reversed(ranks):
+        smallest = min(smallest, by_rank[rank][0][0])
+        lowest_from[rank] = smallest
+    found: list[Contradiction] = []
     for low in lower_bounds(rules):
-        for high in upper_bounds(rules):
-            if not _clashes(low, high):
-                continue
-            if low.rank == high.rank:
-                order = f"which no single value of a{low.rank} meets"
-            else:
-                order = f"but a{low.rank} < a{high.rank}"
-            message = (
-                f"pairs {describe_pair(low.pair)} and {describe_pair(high.pair)} contradict"
-                f" Section 2.3: the model needs {_why(low.pair)} and {_why(high.pair)}, {order}"
-            )
-            found.append(Contradiction("Section 2.3", (low.pair, high.pair), message))
+        start = bisect.bisect_left(ranks, low.rank)
+        if start == len(ranks) or low.value <= lowest_from[ranks[start]]:
+            continue
+        orders = []
+        for rank in ranks[start:]:
+            entries = by_rank[rank]
+            end = bisect.bisect_left(entries, (low.value, -1))  # the values below low.value
+            orders += [order for _, order in entries[:end]]
+        for order in sorted(orders):
+            if limit is not None and len(found) >= limit:
+                return found
+            message = _bound_message(low, highs[order])
+            found.append(Contradiction("Section 2.3", (low.pair, highs[order].pair), message))
     return found
+
+
+def bound_count(rules: RuleSet) -> int:
+    """How many lower and upper bounds of two triggers clash: the upper bounds are counted
+    by level as the lower bounds are swept in rising value."""
+    lows = sorted(lower_bounds(rules), key=lambda bound: bound.value)
+    highs = sorted(upper_bounds(rules), key=lambda bound: bound.value)
+    counts = _Counts(rules.levels)
+    total = added = 0
+    for low in lows:
+        while added < len(highs) and highs[added].value < low.value:
+            counts.add(highs[added].rank)
+            added += 1
+        total += added - counts.up_to(low.rank - 1)
+    return total
 
 
 @dataclass(frozen=True)
@@ -239,28 +352,29 @@ def witness(ranges: tuple[LevelRange, ...]) -> tuple[float, ...]:
     return tuple(values)
 
 
-def check(rules: RuleSet) -> ModelCheck:
-    """Every contradiction between the pairs and the naive model, or values that fit them."""
-    prop1 = prop1_contradictions(rules)
-    # Two pairs with one trigger whose bounds clash also break Prop. 1: say it once.
-    explained = {frozenset(item.pairs) for item in prop1}
-    bounds = [
-        item for item in bound_contradictions(rules) if frozenset(item.pairs) not in explained
-    ]
+def check(rules: RuleSet, limit: int = MAX_LISTED) -> ModelCheck:
+    """The contradictions between the pairs and the naive model (the first `limit`, Prop. 1's
+    before the bounds', and how many more there are), or values that fit the pairs."""
+    prop1 = prop1_contradictions(rules, limit)
+    bounds = bound_contradictions(rules, limit - len(prop1))
     contradictions = (*prop1, *bounds)
+    unlisted = 0
+    if len(contradictions) == limit:
+        unlisted = prop1_count(rules) + bound_count(rules) - limit
     ranges = level_ranges(rules)
     return ModelCheck(
         contradictions=contradictions,
         ranges=ranges,
         witness=None if contradictions else witness(ranges),
+        unlisted=unlisted,
     )
 
 
 def describe_contradictions(found: ModelCheck, limit: int = 3) -> str:
     """The first few contradictions in one line, for an error message."""
     shown = "; ".join(item.message for item in found.contradictions[:limit])
-    more = len(found.contradictions) - limit
-    return shown + (f"; and {more} more" if more > 0 else "")
+    more = len(found.contradictions) + found.unlisted - limit
+    return shown + (f"; and {more:,} more" if more > 0 else "")
 
 
 def require_consistent(rules: RuleSet) -> None:

@@ -11,12 +11,15 @@ above discussion while replacing bias images with trigger images" (2.4.2).
 
 from __future__ import annotations
 
+import bisect
 import itertools
+import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Literal
 
-from .rules import Pair, RuleSet, describe_pair
+from .rules import Pair, RuleSet, SideIndex, describe_pair
 
 Side = Literal["bias", "trigger"]
 SIDES: tuple[Side, Side] = ("bias", "trigger")
@@ -35,9 +38,13 @@ def intensity(pair: Pair, side: Side) -> float:
     return pair.bias if side == "bias" else pair.trigger
 
 
+def side_index(rules: RuleSet, side: Side) -> SideIndex:
+    return rules.bias_index if side == "bias" else rules.trigger_index
+
+
 def intensities(rules: RuleSet, side: Side) -> tuple[float, ...]:
     """B or T of Section 2.4.1, dark to light."""
-    return rules.bias_intensities if side == "bias" else rules.trigger_intensities
+    return side_index(rules, side).values
 
 
 def levels(rules: RuleSet) -> tuple[int, ...]:
@@ -47,12 +54,12 @@ def levels(rules: RuleSet) -> tuple[int, ...]:
 
 def reached(rules: RuleSet, side: Side, value: float) -> frozenset[int]:
     """The ranks j with f_r(b, t) = a_j for this bias (or trigger) intensity."""
-    return frozenset(pair.rank for pair in rules.pairs if intensity(pair, side) == value)
+    return side_index(rules, side).ranks.get(value, frozenset())
 
 
 def sources(rules: RuleSet, side: Side, rank: int) -> tuple[float, ...]:
     """The bias (or trigger) intensities that produce a_rank, dark to light."""
-    return tuple(sorted({intensity(pair, side) for pair in rules.pairs if pair.rank == rank}))
+    return side_index(rules, side).sources.get(rank, ())
 
 
 def mapping_scheme(rules: RuleSet, side: Side) -> Scheme:
@@ -80,7 +87,7 @@ def _ranks(ranks: frozenset[int] | tuple[int, ...]) -> str:
 
 def _pairs_of(rules: RuleSet, side: Side, value: float) -> str:
     """The pairs using an intensity, for reasons: 'pair (0, 0.25) -> a2' or 'pairs ...'."""
-    used = [describe_pair(pair) for pair in rules.pairs if intensity(pair, side) == value]
+    used = [describe_pair(pair) for pair in side_index(rules, side).pairs.get(value, ())]
     return ("pair " if len(used) == 1 else "pairs ") + ", ".join(used)
 
 
@@ -142,29 +149,69 @@ def _distance(a: float, b: float) -> Fraction:
     return abs(_exact(a) - _exact(b))
 
 
+def exact_scale(values: Iterable[float]) -> dict[float, int]:
+    """Each value as a whole multiple of one common unit, 1 / lcm of the decimals' denominators.
+
+    Differences of these integers are the exact distances between the decimals as
+    written, up to that one common factor, so they order and tie exactly as
+    :func:`_distance` does, at the cost of integer arithmetic.
+    """
+    exact = {value: _exact(value) for value in values}
+    unit = math.lcm(*(fraction.denominator for fraction in exact.values())) if exact else 1
+    return {value: int(fraction * unit) for value, fraction in exact.items()}
+
+
+def _nearest(ordered: Sequence[int], x: int, skip_x: bool) -> int | None:
+    """The distance from x to the nearest of the sorted, distinct `ordered`; None if none.
+
+    With `skip_x`, x itself (if present) does not count.
+    """
+    index = bisect.bisect_left(ordered, x)
+    best: int | None = None
+    for position in (index - 1, index, index + 1):
+        if 0 <= position < len(ordered) and not (skip_x and ordered[position] == x):
+            distance = abs(ordered[position] - x)
+            if best is None or distance < best:
+                best = distance
+    return best
+
+
 def prop3_counterexample(rules: RuleSet, side: Side) -> tuple[Pair, int] | None:
     """A pair and a level a' for which Prop. (3) fails, or None where it holds.
 
     Prop. (3), literally: f_r(b, t) = a  =>  for every a' != a there are b', t' with
     f_r(b', t') = a' such that every b'' != b with some f_r(b'', t'') = a has
     |b - b'| < |b - b''|.
+
+    "There is a b' nearer than every b''" is "the nearest b' is nearer than the nearest
+    b''". So each level's intensities are sorted once; for each intensity x the
+    distance to the nearest intensity of every level is looked up once, and their
+    running maximum over the levels a1, a2, ... gives, by bisection, the lowest
+    level whose nearest intensity is no nearer than x's nearest rival. (x's own
+    level is at distance 0, so it is never that level.) Distances are exact (see
+    :func:`exact_scale`). The first pair in the list that fails is returned, with
+    the lowest level it fails for, as reading the formula pair by pair, level by
+    level finds them.
     """
+    scaled = exact_scale(intensity(pair, side) for pair in rules.pairs)
+    by_rank: dict[int, set[int]] = {}
     for pair in rules.pairs:
-        here = intensity(pair, side)
-        rivals = [
-            intensity(other, side)
-            for other in rules.pairs
-            if other.rank == pair.rank and intensity(other, side) != here
-        ]
-        for rank in levels(rules):
-            if rank == pair.rank:
-                continue
-            candidates = [intensity(other, side) for other in rules.pairs if other.rank == rank]
-            if not any(
-                all(_distance(here, near) < _distance(here, rival) for rival in rivals)
-                for near in candidates
-            ):
-                return pair, rank
+        by_rank.setdefault(pair.rank, set()).add(scaled[intensity(pair, side)])
+    ordered = {rank: sorted(values) for rank, values in by_rank.items()}
+    ranks = levels(rules)
+    running: dict[int, list[float]] = {}  # x -> running maximum of the nearest distances
+    for pair in rules.pairs:
+        x = scaled[intensity(pair, side)]
+        if x not in running:
+            nearest = [_nearest(ordered.get(rank, []), x, skip_x=False) for rank in ranks]
+            distances = [math.inf if near is None else near for near in nearest]
+            running[x] = list(itertools.accumulate(distances, max))
+        rival = _nearest(ordered[pair.rank], x, skip_x=True)
+        # The lowest level whose nearest intensity is at least as far as the rival.
+        bound = math.inf if rival is None else rival
+        position = bisect.bisect_left(running[x], bound)
+        if position < len(ranks):
+            return pair, ranks[position]
     return None
 
 
@@ -188,6 +235,8 @@ def prop3(rules: RuleSet, side: Side) -> Verdict:
 def _prop3_failure(rules: RuleSet, side: Side, pair: Pair, rank: int) -> str:
     here = intensity(pair, side)
     candidates = sources(rules, side, rank)
+    if not candidates:
+        return f"pair {describe_pair(pair)}: no {side} gives a{rank}"
     nearest = min(candidates, key=lambda value: (_distance(here, value), value))
     rivals = [value for value in sources(rules, side, pair.rank) if value != here]
     rival = min(rivals, key=lambda value: (_distance(here, value), value))

@@ -8,8 +8,9 @@ way the paper names them; intensities are display intensities in [0, 1].
 from __future__ import annotations
 
 import itertools
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -27,24 +28,63 @@ class Pair:
 
 
 @dataclass(frozen=True)
+class SideIndex:
+    """The pairs of a rule set by one side's intensity (bias or trigger), built once.
+
+    `values` is the set B (or T) dark to light; `pairs` lists each value's pairs
+    in the rule set's order; `ranks` the levels each value leads to; `sources`
+    the values that lead to each level, dark to light.
+    """
+
+    values: tuple[float, ...]
+    pairs: Mapping[float, tuple[Pair, ...]]
+    ranks: Mapping[float, frozenset[int]]
+    sources: Mapping[int, tuple[float, ...]]
+
+
+def _side_index(pairs: Sequence[Pair], side: Callable[[Pair], float]) -> SideIndex:
+    by_value: dict[float, list[Pair]] = {}
+    by_rank: dict[int, set[float]] = {}
+    for pair in pairs:
+        by_value.setdefault(side(pair), []).append(pair)
+        by_rank.setdefault(pair.rank, set()).add(side(pair))
+    return SideIndex(
+        values=tuple(sorted(by_value)),
+        pairs={value: tuple(found) for value, found in by_value.items()},
+        ranks={value: frozenset(p.rank for p in found) for value, found in by_value.items()},
+        sources={rank: tuple(sorted(values)) for rank, values in by_rank.items()},
+    )
+
+
+@dataclass(frozen=True)
 class RuleSet:
     name: str
     pairs: tuple[Pair, ...]
 
-    @property
+    @cached_property
     def levels(self) -> int:
         """|A|, the number of afterimage intensities the rule set produces."""
         return max(pair.rank for pair in self.pairs)
 
+    @cached_property
+    def bias_index(self) -> SideIndex:
+        """The pairs by bias intensity (computed once: the properties ask for it often)."""
+        return _side_index(self.pairs, lambda pair: pair.bias)
+
+    @cached_property
+    def trigger_index(self) -> SideIndex:
+        """The pairs by trigger intensity."""
+        return _side_index(self.pairs, lambda pair: pair.trigger)
+
     @property
     def bias_intensities(self) -> tuple[float, ...]:
         """The set B of Section 2.4.1, dark to light."""
-        return tuple(sorted({pair.bias for pair in self.pairs}))
+        return self.bias_index.values
 
     @property
     def trigger_intensities(self) -> tuple[float, ...]:
         """The set T of Section 2.4.1, dark to light."""
-        return tuple(sorted({pair.trigger for pair in self.pairs}))
+        return self.trigger_index.values
 
     def pairs_for_rank(self, rank: int) -> tuple[Pair, ...]:
         return tuple(pair for pair in self.pairs if pair.rank == rank)

@@ -58,6 +58,7 @@ def model_document(found: ModelCheck) -> dict[str, Any]:
             }
             for item in found.contradictions
         ],
+        "unlisted_contradictions": found.unlisted,
         "level_ranges": [level.describe() for level in found.ranges] if found.consistent else [],
         "witness": None if found.witness is None else list(found.witness),
     }
@@ -128,6 +129,8 @@ def model_lines(found: ModelCheck) -> list[str]:
         " unless given --ignore-naive-model"
     ]
     lines.extend(f"  {item.message}" for item in found.contradictions)
+    if found.unlisted:
+        lines.append(f"  ... and {found.unlisted:,} more")
     return lines
 
 
