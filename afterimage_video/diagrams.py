@@ -12,8 +12,11 @@ a chain can be followed through a trigger that several pairs share.
 
 from __future__ import annotations
 
+import itertools
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 from html import escape
 from pathlib import Path
 from typing import Any
@@ -118,6 +121,34 @@ LINE_WIDTH = 2.2
 PORT_STEP = 7.0
 
 
+@dataclass(frozen=True)
+class SwatchSize:
+    """How tall the swatches are, how far apart, the size of their labels, and how much of
+    a swatch's edge the arrows spread over."""
+
+    height: float
+    gap: float
+    font: float
+    port_span: float
+
+
+# A column of many intensities (a rule set of hundreds of pairs) gets smaller swatches,
+# so that the diagram grows by about 16 units, not 44, a swatch.
+SWATCH_SIZES = (
+    (8, SwatchSize(SWATCH_HEIGHT, SWATCH_GAP, 15.0, SWATCH_HEIGHT - 10)),
+    (40, SwatchSize(20.0, 4.0, 12.0, 14.0)),
+    (None, SwatchSize(14.0, 2.0, 10.0, 10.0)),
+)
+
+
+def swatch_size(count: int) -> SwatchSize:
+    """The size for a tallest column of `count` swatches."""
+    for most, size in SWATCH_SIZES:
+        if most is None or count <= most:
+            return size
+    raise AssertionError  # the last size takes any count
+
+
 def spread(ideal: Sequence[float], gap: float, low: float, high: float) -> list[float]:
     """Positions as near the ideal ones (ascending) as can be while at least `gap` apart.
 
@@ -157,15 +188,20 @@ def _column(
     column: str,
     keys: Sequence[float | int],
     shade: Callable[[Any], float],
-    plot: float,
+    plot: tuple[float, float],
     label: Callable[[Any], str],
+    size: SwatchSize,
 ) -> list[Swatch]:
-    """Swatches for one column, placed by their grey: 1 at the top of the plot, 0 at the bottom."""
-    bottom = PLOT_TOP + plot
+    """Swatches for one column, placed by their grey: 1 at the top of the plot, 0 at the bottom.
+
+    `plot` is the plot's top and height.
+    """
+    top, height = plot
+    bottom = top + height
     ordered = sorted(keys, key=lambda key: -shade(key))  # light first: top of the scene
-    ideal = [bottom - shade(key) * plot for key in ordered]
-    gap = SWATCH_HEIGHT + SWATCH_GAP
-    ys = spread(ideal, gap, PLOT_TOP, bottom)
+    ideal = [bottom - shade(key) * height for key in ordered]
+    gap = size.height + size.gap
+    ys = spread(ideal, gap, top, bottom)
     return [
         Swatch(column, key, label(key), to_grey(shade(key)), COLUMN_X[column], y)
         for key, y in zip(ordered, ys, strict=True)
@@ -176,10 +212,10 @@ def _level_shade(levels: int) -> Callable[[Any], float]:
     return lambda rank: (rank - 1) / (levels - 1)
 
 
-def _ports(links: Sequence[tuple[int, float]], centre: float) -> dict[int, float]:
+def _ports(links: Sequence[tuple[int, float]], centre: float, span: float) -> dict[int, float]:
     """Spread the ends of several arrows along one swatch edge, ordered by the far end's y."""
     ordered = sorted(links, key=lambda link: (link[1], link[0]))
-    step = min(PORT_STEP, (SWATCH_HEIGHT - 10) / max(len(ordered) - 1, 1))
+    step = min(PORT_STEP, span / max(len(ordered) - 1, 1))
     first = centre - step * (len(ordered) - 1) / 2
     return {pair_index: first + k * step for k, (pair_index, _) in enumerate(ordered)}
 
@@ -200,6 +236,7 @@ def _edges(
     targets: dict[Any, Swatch],
     source_key: Callable[[Pair], Any],
     target_key: Callable[[Pair], Any],
+    span: float,
 ) -> list[Shape]:
     """One arrow per pair from its swatch in one column to its swatch in the next."""
     outs: dict[Any, list[tuple[int, float]]] = {}
@@ -208,8 +245,8 @@ def _edges(
         source, target = sources[source_key(pair)], targets[target_key(pair)]
         outs.setdefault(source.key, []).append((index, target.y))
         ins.setdefault(target.key, []).append((index, source.y))
-    out_y = {key: _ports(links, sources[key].y) for key, links in outs.items()}
-    in_y = {key: _ports(links, targets[key].y) for key, links in ins.items()}
+    out_y = {key: _ports(links, sources[key].y, span) for key, links in outs.items()}
+    in_y = {key: _ports(links, targets[key].y, span) for key, links in ins.items()}
     shapes: list[Shape] = []
     for index, pair in enumerate(pairs):
         source, target = sources[source_key(pair)], targets[target_key(pair)]
@@ -219,67 +256,129 @@ def _edges(
     return shapes
 
 
-def _swatch_shapes(swatch: Swatch) -> list[Shape]:
+def _swatch_shapes(swatch: Swatch, size: SwatchSize) -> list[Shape]:
     text_colour = INK if swatch.grey >= 128 else WHITE
     return [
         Rect(
             swatch.x - SWATCH_WIDTH / 2,
-            swatch.y - SWATCH_HEIGHT / 2,
+            swatch.y - size.height / 2,
             SWATCH_WIDTH,
-            SWATCH_HEIGHT,
+            size.height,
             (swatch.grey, swatch.grey, swatch.grey),
             OUTLINE,
         ),
-        Text(swatch.x, swatch.y, swatch.label, 15, text_colour),
+        Text(swatch.x, swatch.y, swatch.label, size.font, text_colour),
     ]
 
 
 LEGEND_COLUMN = 186.0
 LEGEND_ROW = 24.0
+# The pairs the legend lists at most; a longer rule set is listed in full by `rules show`.
+LEGEND_MOST = 45
 
 
 def _legend(pairs: Sequence[Pair], top: float) -> tuple[list[Shape], float]:
-    """The pairs in their arrow colours, in balanced centred rows; returns shapes and bottom."""
+    """The pairs in their arrow colours, in balanced centred rows; returns shapes and bottom.
+
+    Beyond LEGEND_MOST pairs a last line says how many more there are.
+    """
+    listed = pairs[:LEGEND_MOST]
     most = max(1, int((WIDTH - 60) // LEGEND_COLUMN))
-    rows = -(-len(pairs) // most)
-    per_row = -(-len(pairs) // rows)
+    rows = -(-len(listed) // most)
+    per_row = -(-len(listed) // rows)
     shapes: list[Shape] = []
-    for index, pair in enumerate(pairs):
+    for index, pair in enumerate(listed):
         row, place = divmod(index, per_row)
-        in_row = min(per_row, len(pairs) - row * per_row)
+        in_row = min(per_row, len(listed) - row * per_row)
         x = (WIDTH - in_row * LEGEND_COLUMN) / 2 + place * LEGEND_COLUMN + 14
         y = top + row * LEGEND_ROW
         colour = PAIR_COLOURS[index % len(PAIR_COLOURS)]
         shapes.append(Curve((x, y), (x + 8, y), (x + 14, y), (x + 22, y), colour, 3.0))
         shapes.append(Text(x + 30, y, describe_pair(pair), 13, INK, "start"))
-    return shapes, top + (rows - 1) * LEGEND_ROW + 12
+    bottom = top + (rows - 1) * LEGEND_ROW + 12
+    if len(pairs) > len(listed):
+        more = len(pairs) - len(listed)
+        line = f"... and {more} more pairs (afterimage-video rules show lists them all)"
+        shapes.append(Text(WIDTH / 2, bottom + LEGEND_ROW - 12, line, 13, MUTED))
+        bottom += LEGEND_ROW
+    return shapes, bottom
+
+
+TITLE_SIZE = 20.0
+TITLE_LINE = 26.0
+TITLE_LINES_MOST = 3
+# Labels are measured in Pillow's own font (the PNG's); SVG viewers draw DejaVu Sans or
+# Helvetica, up to a fifth wider, so a line is given that much room to spare.
+WIDER_FONTS = 1.2
+
+
+def text_width(text: str, size: float) -> float:
+    """A generous estimate of the text's width in scene units, in any of FONT_FAMILY."""
+    return float(ImageFont.load_default(size=size).getlength(text)) * WIDER_FONTS
+
+
+def wrap_title(text: str, size: float, width: float) -> list[str]:
+    """The title in lines no wider than `width`, broken at spaces (inside a word where one
+    word is too long), at most TITLE_LINES_MOST lines, the last cut short with '...'."""
+    lines: list[str] = []
+    current = ""
+    for word in text.split():
+        candidate = f"{current} {word}" if current else word
+        if text_width(candidate, size) <= width:
+            current = candidate
+            continue
+        if current:
+            lines.append(current)
+        current = word
+        while text_width(current, size) > width:  # one word too long for a line
+            cut = len(current) - 1
+            while cut > 1 and text_width(current[:cut], size) > width:
+                cut -= 1
+            lines.append(current[:cut])
+            current = current[cut:]
+    if current:
+        lines.append(current)
+    if len(lines) > TITLE_LINES_MOST:
+        last = lines[TITLE_LINES_MOST - 1]
+        while last and text_width(last + "...", size) > width:
+            last = last[:-1]
+        lines = [*lines[: TITLE_LINES_MOST - 1], last.rstrip() + "..."]
+    return lines or [""]
 
 
 def diagram(rules: RuleSet) -> Scene:
     """The rule set's diagram as a scene of swatches, labels and arrows."""
     count = max(len(rules.bias_intensities), len(rules.trigger_intensities), rules.levels)
-    plot = max(PLOT_HEIGHT, (count - 1) * (SWATCH_HEIGHT + SWATCH_GAP))
+    size = swatch_size(count)
+    title = wrap_title(f"rule set {rules.name}", TITLE_SIZE, WIDTH - 40)
+    down = (len(title) - 1) * TITLE_LINE  # what a title of several lines moves down
+    plot = (PLOT_TOP + down, max(PLOT_HEIGHT, (count - 1) * (size.height + size.gap)))
     shade = _level_shade(rules.levels)
     columns = {
-        "bias": _column("bias", rules.bias_intensities, float, plot, _label),
-        "trigger": _column("trigger", rules.trigger_intensities, float, plot, _label),
+        "bias": _column("bias", rules.bias_intensities, float, plot, _label, size),
+        "trigger": _column("trigger", rules.trigger_intensities, float, plot, _label, size),
         "afterimage": _column(
-            "afterimage", list(range(1, rules.levels + 1)), shade, plot, lambda r: f"a{r}"
+            "afterimage", list(range(1, rules.levels + 1)), shade, plot, lambda r: f"a{r}", size
         ),
     }
     by_key = {name: {s.key: s for s in swatches} for name, swatches in columns.items()}
     shapes: list[Shape] = [
-        Text(WIDTH / 2, 30, f"rule set {rules.name}", 20),
-        Text(WIDTH / 2, 56, classification(properties(rules)), 14, MUTED),
+        Text(WIDTH / 2, 30 + k * TITLE_LINE, line, TITLE_SIZE) for k, line in enumerate(title)
     ]
+    shapes.append(Text(WIDTH / 2, 56 + down, classification(properties(rules)), 14, MUTED))
     for name, letter, words in (
         ("bias", "B", "bias"),
         ("trigger", "T", "trigger"),
         ("afterimage", "A", "afterimage"),
     ):
-        shapes.append(Text(COLUMN_X[name], 92, f"{letter}  {words}", 15))
+        shapes.append(Text(COLUMN_X[name], 92 + down, f"{letter}  {words}", 15))
     shapes += _edges(
-        rules.pairs, by_key["bias"], by_key["trigger"], lambda p: p.bias, lambda p: p.trigger
+        rules.pairs,
+        by_key["bias"],
+        by_key["trigger"],
+        lambda p: p.bias,
+        lambda p: p.trigger,
+        size.port_span,
     )
     shapes += _edges(
         rules.pairs,
@@ -287,11 +386,12 @@ def diagram(rules: RuleSet) -> Scene:
         by_key["afterimage"],
         lambda p: p.trigger,
         lambda p: p.rank,
+        size.port_span,
     )
     for swatches in columns.values():
         for swatch in swatches:
-            shapes += _swatch_shapes(swatch)
-    legend, bottom = _legend(rules.pairs, PLOT_TOP + plot + SWATCH_HEIGHT / 2 + 34)
+            shapes += _swatch_shapes(swatch, size)
+    legend, bottom = _legend(rules.pairs, plot[0] + plot[1] + size.height / 2 + 34)
     shapes += legend
     return Scene(WIDTH, bottom + 18, tuple(shapes))
 
@@ -303,6 +403,9 @@ def _label(value: float) -> str:
 # -- drawing ---------------------------------------------------------------------------------
 
 SUPERSAMPLE = 3
+# A scene larger than this (in scene units squared; the built-in rule sets' are about a
+# third of it) is drawn at 2 x supersampling, to keep the drawing's memory in bounds.
+SUPERSAMPLE_AREA = 1_500_000
 CURVE_STEPS = 48
 
 
@@ -318,14 +421,36 @@ def _bezier(curve: Curve, scale: float) -> list[Point]:
     return points
 
 
+def band(points: Sequence[Point], width: float) -> list[tuple[Point, Point, Point, Point]]:
+    """A smooth polyline drawn `width` wide, as one quadrilateral a segment: its points moved
+    half the width either side along the normal. (Pillow fills many small polygons far
+    faster than a wide line with round joints, or one polygon as tall as the diagram.)"""
+    half = width / 2
+    sides: list[tuple[Point, Point]] = []
+    normal = (0.0, -half)
+    for k, (x, y) in enumerate(points):
+        (ax, ay), (bx, by) = points[max(k - 1, 0)], points[min(k + 1, len(points) - 1)]
+        length = math.hypot(bx - ax, by - ay)
+        if length > 0:
+            normal = (-(by - ay) / length * half, (bx - ax) / length * half)
+        sides.append(((x + normal[0], y + normal[1]), (x - normal[0], y - normal[1])))
+    return [(a[0], b[0], b[1], a[1]) for a, b in itertools.pairwise(sides)]
+
+
 _ANCHORS = {"start": "lm", "middle": "mm", "end": "rm"}
 
 
+@lru_cache(maxsize=32)
+def _font(size: float) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
+    return ImageFont.load_default(size=size)
+
+
 def scene_png(scene: Scene, scale: float = 2.0) -> RGB:
-    """The scene drawn by Pillow, supersampled and reduced, so edges are smooth."""
-    big = scale * SUPERSAMPLE
-    size = (round(scene.width * big), round(scene.height * big))
-    image = Image.new("RGB", size, scene.background)
+    """The scene drawn by Pillow, supersampled and reduced by a box filter, so edges are smooth."""
+    final = (round(scene.width * scale), round(scene.height * scale))
+    times = SUPERSAMPLE if scene.width * scene.height <= SUPERSAMPLE_AREA else 2
+    big = scale * times
+    image = Image.new("RGB", (final[0] * times, final[1] * times), scene.background)
     draw = ImageDraw.Draw(image)
     for shape in scene.shapes:
         if isinstance(shape, Rect):
@@ -337,22 +462,19 @@ def scene_png(scene: Scene, scale: float = 2.0) -> RGB:
             )
             draw.rectangle(box, fill=shape.fill, outline=shape.outline, width=round(big))
         elif isinstance(shape, Curve):
-            width = round(shape.width * big)
-            draw.line(_bezier(shape, big), fill=shape.colour, width=width, joint="curve")
+            for quad in band(_bezier(shape, big), shape.width * big):
+                draw.polygon(quad, fill=shape.colour)
         elif isinstance(shape, Arrowhead):
             draw.polygon([(x * big, y * big) for x, y in shape.corners()], fill=shape.colour)
         else:
-            font = ImageFont.load_default(size=shape.size * big)
             draw.text(
                 (shape.x * big, shape.y * big),
                 shape.text,
                 fill=shape.colour,
-                font=font,
+                font=_font(shape.size * big),
                 anchor=_ANCHORS[shape.anchor],
             )
-    final = (round(scene.width * scale), round(scene.height * scale))
-    reduced = image.resize(final, Image.Resampling.LANCZOS)
-    return np.asarray(reduced, dtype=np.uint8)
+    return np.asarray(image.reduce(times), dtype=np.uint8)
 
 
 def _hex(colour: Colour) -> str:

@@ -16,18 +16,22 @@ from afterimage_video.cli import main
 from afterimage_video.diagrams import (
     ARROW_LENGTH,
     COLUMN_X,
+    LEGEND_MOST,
     SWATCH_HEIGHT,
     SWATCH_WIDTH,
     Arrowhead,
     Curve,
     Rect,
     Scene,
+    Text,
     diagram,
     scene_png,
     scene_svg,
     spread,
+    text_width,
+    wrap_title,
 )
-from afterimage_video.rules import BUILTIN_RULE_SETS, Pair, RuleSet, to_grey
+from afterimage_video.rules import BUILTIN_RULE_SETS, Pair, RuleSet, describe_pair, to_grey
 
 SVG = "{http://www.w3.org/2000/svg}"
 
@@ -188,3 +192,69 @@ def test_cli_diagram_of_a_rule_set_file(tmp_path: Path) -> None:
     root = ElementTree.fromstring(out.read_text(encoding="utf-8"))
     texts = [text.text for text in root.iter(f"{SVG}text")]
     assert "rule set three" in texts and "a3" in texts
+
+
+# -- many pairs, long names --------------------------------------------------------------------
+
+
+def f1_like(triggers: int) -> RuleSet:
+    """f1's two pairs for each of many triggers: (1, t) -> a1 and (0, t) -> a2."""
+    pairs = []
+    for k in range(1, triggers + 1):
+        pairs += [Pair(1.0, k / 255, 1), Pair(0.0, k / 255, 2)]
+    return RuleSet("many", tuple(pairs))
+
+
+def texts(scene: Scene) -> list[Text]:
+    return [shape for shape in scene.shapes if isinstance(shape, Text)]
+
+
+def test_many_intensities_get_small_swatches_that_do_not_overlap() -> None:
+    rules = f1_like(176)
+    scene = diagram(rules)
+    found = swatches(scene, "trigger")
+    assert len(found) == 176
+    for upper, lower in itertools.pairwise(found):
+        assert lower.y >= upper.y + upper.height  # no overlap
+    assert found[0].height < SWATCH_HEIGHT
+    # 176 swatches of 14 units, 2 apart, plus the title, legend and margins.
+    assert scene.height < 175 * 16 + 1000
+    # One arrow chain per pair still.
+    assert len([s for s in scene.shapes if isinstance(s, Arrowhead)]) == 2 * len(rules.pairs)
+
+
+def test_a_long_legend_lists_the_first_pairs_and_counts_the_rest() -> None:
+    rules = f1_like(176)
+    labels = [text.text for text in texts(diagram(rules))]
+    listed = [describe_pair(pair) for pair in rules.pairs if describe_pair(pair) in labels]
+    assert listed == [describe_pair(pair) for pair in rules.pairs[:LEGEND_MOST]]
+    assert (
+        f"... and {352 - LEGEND_MOST} more pairs (afterimage-video rules show lists them all)"
+        in (labels)
+    )
+    # Four pairs: all listed, no such line.
+    assert not any("more pairs" in text.text for text in texts(diagram(BUILTIN_RULE_SETS["f6"])))
+
+
+@pytest.mark.parametrize("name", ["very long rule set name " * 8, "x" * 300])
+def test_a_long_name_is_wrapped_within_the_width(name: str) -> None:
+    rules = RuleSet(name.strip(), BUILTIN_RULE_SETS["f1"].pairs)
+    scene = diagram(rules)
+    title = [text for text in texts(scene) if text.size == 20]
+    assert 2 <= len(title) <= 3
+    for line in title:
+        # Measured in the PNG's font, a fifth wider for the SVG's: inside the scene.
+        half = text_width(line.text, line.size) / 2
+        assert line.x - half >= 0 and line.x + half <= scene.width
+    joined = " ".join(line.text for line in title).replace(" ", "")
+    assert ("ruleset" + name.replace(" ", "")).startswith(joined.removesuffix("..."))
+    # Everything below the title moves down with it: the swatches start below it.
+    assert min(rect.y for rect in swatches(scene, "bias")) > title[-1].y + 40
+
+
+def test_wrap_title_breaks_at_spaces_and_inside_long_words() -> None:
+    assert wrap_title("rule set f6", 20, 600) == ["rule set f6"]
+    lines = wrap_title("aaaa bbbb cccc", 20, text_width("aaaa bbbb", 20))
+    assert lines == ["aaaa bbbb", "cccc"]
+    long = wrap_title("z" * 100, 20, text_width("z" * 30, 20))
+    assert long[0] == "z" * 30 and long[-1].endswith("...") and len(long) == 3
