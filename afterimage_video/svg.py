@@ -61,9 +61,9 @@ from .stroke import CAPS, StrokeStyle, stroke_outline
 
 SVG_NS = "http://www.w3.org/2000/svg"
 MAX_BYTES = 4 * 1024 * 1024
-MAX_ELEMENTS = 10_000
+MAX_ELEMENTS = 5_000
 MAX_DEPTH = 64
-MAX_POINTS = 400_000
+MAX_POINTS = 100_000
 # Coordinates, in user units and after transforms, lie within +-MAX_COORDINATE: two such
 # numbers never overflow when subtracted or summed, so a drawing's size is always finite.
 MAX_COORDINATE = 1e15
@@ -561,7 +561,7 @@ def _cascade(parent: _Style, declared: dict[str, str], where: str) -> _Style:
     if "color" in given and given["color"].lower() != "currentcolor":
         color = given["color"]
         _colour_lightness(color, where, "color")
-    changes["color"] = color
+        changes["color"] = color
     for key in ("fill", "stroke"):
         if key in given:
             changes[key] = color if given[key].lower() == "currentcolor" else given[key]
@@ -593,6 +593,8 @@ def _cascade(parent: _Style, declared: dict[str, str], where: str) -> _Style:
     if "visibility" in given:
         shown = {"visible": "visible", "hidden": "hidden", "collapse": "hidden"}
         changes["visible"] = _choice(given["visibility"], shown, where, "visibility") == "visible"
+    if not changes:
+        return parent  # most elements declare nothing of their own
     return replace(parent, **changes)  # type: ignore[arg-type]
 
 
@@ -713,8 +715,9 @@ def _path(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
     except (ValueError, IndexError, ZeroDivisionError, OverflowError, TypeError) as error:
         message = f"{where}: bad path data: {_short(str(error))}"
         raise ShapeError(message) from None
-    ops = [(op, tuple((float(x), float(y)) for x, y in args)) for op, args in pen.value]
-    if not all(math.isfinite(v) for _, args in ops for point in args for v in point):
+    # svgLib's points are pairs of floats already.
+    ops: list[PenOp] = [(op, tuple(args)) for op, args in pen.value]
+    if not math.isfinite(sum(v for _, args in ops for point in args for v in point)):
         message = f"{where}: path data has a number too large"
         raise ShapeError(message)
     return ops
@@ -790,15 +793,17 @@ def _viewport(root: _Node, name: str) -> Viewport | None:
 
 def _check_coordinates(ops: Sequence[PenOp], where: str, after: str) -> None:
     """Every coordinate within +-MAX_COORDINATE (a NaN or an infinity is not)."""
-    for _, points in ops:
-        for x, y in points:
-            if not (abs(x) <= MAX_COORDINATE and abs(y) <= MAX_COORDINATE):
-                limit = f"{MAX_COORDINATE:.0e}".replace("e+", "e")
-                message = (
-                    f"{where}: a coordinate beyond +-{limit} user units{after};"
-                    " scale the drawing down"
-                )
-                raise ShapeError(message)
+    values = [value for _, points in ops for point in points for value in point]
+    # A finite sum means no NaN and no infinity, so that min and max can be trusted.
+    if values and not (
+        math.isfinite(sum(values))
+        and -MAX_COORDINATE <= min(values) <= max(values) <= MAX_COORDINATE
+    ):
+        limit = f"{MAX_COORDINATE:.0e}".replace("e+", "e")
+        message = (
+            f"{where}: a coordinate beyond +-{limit} user units{after}; scale the drawing down"
+        )
+        raise ShapeError(message)
 
 
 def _shape(node: _Node, style: _Style, ctm: Transform, where: str, drawing: _Drawing) -> None:

@@ -178,7 +178,7 @@ def _svg_layer(spec: SvgTarget, geometry: Geometry, levels: int) -> Layer:
         message = f"{spec.label} draws nothing: its shapes have no outline"
         raise FitError(message)
     placement = place_drawing(bounds, geometry, spec.fit, spec.offset, spec.label)
-    layer = paint_cells(paints, placement, geometry, levels, background)
+    layer = paint_cells(paints, placement, geometry, levels, background, spec.label)
     if not layer.drawn.any():
         message = f"{spec.label} covers no cell: {no_cell_hint(spec.fit)}"
         raise FitError(message)

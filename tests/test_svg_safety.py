@@ -89,7 +89,7 @@ def test_huge_file_is_refused_unread(tmp_path: Path) -> None:
 
 
 def test_too_many_elements_are_refused() -> None:
-    with pytest.raises(ShapeError, match="more than 10,000 elements"):
+    with pytest.raises(ShapeError, match="more than 5,000 elements"):
         _parse(SVG_OPEN + "<g/>" * svg.MAX_ELEMENTS + "</svg>")
 
 
