@@ -108,7 +108,8 @@ def contact_sheet(content: SheetContent, crop: tuple[int, int] | None = None) ->
         labels = (_bias_label(k, len(rows)), f"trigger {k}", f"target {k}")
         for column, (image, label) in enumerate(zip(images, labels, strict=True)):
             left = MARGIN + column * (panel_width + 2 + GAP)
-            draw.text((left, top + LABEL_HEIGHT / 2 - 2), label, INK, label_font, "lm")
+            shown = panel_label(label, panel_width + 2 + GAP - 4, label_font)
+            draw.text((left, top + LABEL_HEIGHT / 2 - 2), shown, INK, label_font, "lm")
             frame = (left, top + LABEL_HEIGHT, left + panel_width + 1, top + row_height - 1)
             draw.rectangle(frame, outline=FRAME)
             sheet.paste(Image.fromarray(image, mode="RGB"), (left + 1, top + LABEL_HEIGHT + 1))
@@ -118,6 +119,22 @@ def contact_sheet(content: SheetContent, crop: tuple[int, int] | None = None) ->
         footer += f"; middle {crop[0]}x{crop[1]} px of the {full_width}x{full_height} images"
     draw.text((MARGIN, top - ROW_GAP + FOOTER_HEIGHT / 2 + 2), footer, MUTED, label_font, "lm")
     return np.asarray(sheet, dtype=np.uint8)
+
+
+# Shorter forms of a panel's label, longest first: B, T and A as the paper's diagrams
+# name the bias, the trigger and the afterimage (the target is the afterimage's pattern).
+_SHORT_FORMS = {"bias (the same image)": ("bias (same)", "bias", "B"), "bias": ("B",)}
+_LETTERS = {"trigger": "T", "target": "A"}
+
+
+def panel_label(label: str, room: float, font: ImageFont.FreeTypeFont | ImageFont.ImageFont) -> str:
+    """The label, or the longest shorter form of it no wider than `room` px ("" if none is):
+    a label may reach into the gap after its panel, never to the next panel's label."""
+    word, _, number = label.partition(" ")
+    forms = (label, *_SHORT_FORMS.get(label, ()))
+    if word in _LETTERS and number.isdigit():
+        forms = (label, f"{word[:4]}. {number}", f"{_LETTERS[word]}{number}")
+    return next((form for form in forms if font.getlength(form) <= room), "")
 
 
 def _bias_label(row: int, rows: int) -> str:
