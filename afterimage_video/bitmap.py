@@ -16,6 +16,7 @@ import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from PIL import Image, UnidentifiedImageError
@@ -26,29 +27,45 @@ from .grid import Geometry
 from .layer import Floats, Layer
 from .lightness import level_lightness, nearest_levels, pixel_lightness, threshold_levels
 
+# The pixel count is what is limited (width x height), whatever the shape: at most
+# 4096 x 4096 pixels' worth, decoded and read in bands of rows (about 250 MB at most).
 MAX_PIXELS = 4096 * 4096
 FORMATS = ("PNG", "JPEG", "GIF", "BMP", "TIFF", "WEBP")
+BAND_ROWS = 256
 
 
 @dataclass(frozen=True)
 class Picture:
-    """An image as lightness and opacity per pixel, both in [0, 1], shape (height, width)."""
+    """An image's pixels as stored: (height, width, 4) 8-bit RGBA, or (height, width) 16-bit
+    grey; read as lightness and opacity in [0, 1] a band of rows at a time."""
 
     name: str
-    lightness: Floats
-    alpha: Floats
+    pixels: np.ndarray[Any, np.dtype[np.uint8 | np.uint16]]
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        height, width = self.pixels.shape[:2]
+        return height, width
+
+    def band(self, start: int, stop: int) -> tuple[Floats, Floats]:
+        """(lightness, alpha) of rows start..stop, each (rows, width)."""
+        rows = self.pixels[start:stop]
+        if rows.ndim == 2:  # 16-bit grey, opaque
+            grey = rows.astype(np.float64) / 65535.0
+            return grey, np.ones_like(grey)
+        rgba = rows.astype(np.float64) / 255.0
+        return pixel_lightness(rgba[..., :3]), rgba[..., 3]
 
 
 def picture_from_image(image: Image.Image, name: str) -> Picture:
-    """Pillow's image to lightness and alpha; 16-bit greys keep their full range."""
+    """Pillow's image to its pixels; 16-bit greys keep their full range."""
     if image.mode.startswith("I;16"):
-        grey = np.asarray(image, dtype=np.float64) / 65535.0
-        return Picture(name, grey, np.ones_like(grey))
+        return Picture(name, np.asarray(image, dtype=np.uint16))
     if image.mode in ("I", "F"):
         message = f"{name}: pixel mode {image.mode} (32-bit) is not supported; save 8 or 16 bit"
         raise ShapeError(message)
-    rgba = np.asarray(image.convert("RGBA"), dtype=np.float64) / 255.0
-    return Picture(name, pixel_lightness(rgba[..., :3]), rgba[..., 3])
+    rgba = image if image.mode == "RGBA" else image.convert("RGBA")
+    return Picture(name, np.asarray(rgba, dtype=np.uint8))
 
 
 def read_picture(path: Path) -> Picture:
@@ -101,13 +118,20 @@ def picture_layer(
     thresholds: Sequence[float] | None,
 ) -> Layer:
     """The picture's level per cell (see module doc)."""
-    height, width = picture.lightness.shape
+    height, width = picture.shape
     placement = place_drawing((0.0, 0.0, width, height), geometry, fit, offset, picture.name)
     rows, columns = geometry.shape
     across = area_weights(placement.left, placement.scale, width, columns)
     down = area_weights(placement.top, placement.scale, height, rows)
-    opaque = down @ picture.alpha @ across.T
-    ink = down @ (picture.alpha * picture.lightness) @ across.T
+    opaque = np.zeros((rows, columns), dtype=np.float64)
+    ink = np.zeros((rows, columns), dtype=np.float64)
+    # Band by band, so that no float copy of the whole image is ever made.
+    for start in range(0, height, BAND_ROWS):
+        stop = min(start + BAND_ROWS, height)
+        lightness, alpha = picture.band(start, stop)
+        weights = down[:, start:stop]
+        opaque += weights @ alpha @ across.T
+        ink += weights @ (alpha * lightness) @ across.T
     mean = ink + (1.0 - opaque) * level_lightness(background, levels)
     if thresholds is None:
         chosen = nearest_levels(mean, levels)

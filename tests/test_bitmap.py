@@ -147,3 +147,33 @@ def test_truncated_png_is_an_error(tmp_path: Path) -> None:
     path.write_bytes(path.read_bytes()[:60])
     with pytest.raises(ShapeError, match=r"drawing.png: "):
         target_grid(ImageTarget(path), SMALL, 2)
+
+
+def test_the_limit_is_a_pixel_count_whatever_the_shape(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(bitmap, "MAX_PIXELS", 100)
+    wide = np.zeros((2, 50))
+    wide[:, 25:] = 255
+    assert target_grid(ImageTarget(_save(tmp_path, wide, "L", "wide.png")), SMALL, 2).max() == 2
+    with pytest.raises(ShapeError, match="101 x 1 pixels is more than the 100 allowed"):
+        target_grid(ImageTarget(_save(tmp_path, np.zeros((1, 101)), "L", "long.png")), SMALL, 2)
+
+
+@pytest.mark.parametrize("mode", ["RGBA", "I;16"])
+def test_reading_in_bands_of_rows_gives_what_one_band_gives(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, mode: str
+) -> None:
+    rng = np.random.default_rng(3)
+    if mode == "RGBA":
+        pixels = rng.integers(0, 256, size=(700, 90, 4))
+        path = _save(tmp_path, pixels, "RGBA")
+    else:
+        path = tmp_path / "grey16.png"
+        Image.fromarray(rng.integers(0, 65536, size=(700, 90)).astype(np.uint16)).save(path)
+    monkeypatch.setattr(bitmap, "BAND_ROWS", 10_000)
+    whole = target_layer(ImageTarget(path, background=2), SMALL, 3)
+    monkeypatch.setattr(bitmap, "BAND_ROWS", 64)  # 11 bands, the last one short
+    banded = target_layer(ImageTarget(path, background=2), SMALL, 3)
+    np.testing.assert_array_equal(banded.ranks, whole.ranks)
+    np.testing.assert_array_equal(banded.drawn, whole.drawn)
