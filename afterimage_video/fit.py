@@ -59,6 +59,24 @@ def box_origin(
     return left, top
 
 
+def misfit_hint(columns: int, rows: int, geometry: Geometry, larger_than_grid: str) -> str:
+    """What to change when a box reaches past the grid: it is larger than the grid, or moved."""
+    if columns > geometry.columns or rows > geometry.rows:
+        return larger_than_grid
+    return "use a smaller --offset"
+
+
+def no_cell_hint(fit: int | None) -> str:
+    """What to change when a drawing covers no cell at its fit."""
+    if fit is None:
+        # The default fit is already as large as the grid allows.
+        return (
+            "the drawing is too thin for the grid even filling it: draw thicker lines or use"
+            " a smaller --square"
+        )
+    return f"use a --fit larger than {fit}, draw thicker lines or use a smaller --square"
+
+
 def fit_scale(width: float, height: float, geometry: Geometry, fit: int | None, what: str) -> float:
     """Cells per drawing unit for a drawing of this size."""
     if width <= 0 and height <= 0:
@@ -75,6 +93,20 @@ def fit_scale(width: float, height: float, geometry: Geometry, fit: int | None, 
     return min(scales)
 
 
+def _checked_scale(scale: float, width: float, height: float, what: str) -> float:
+    """A scale that maps the drawing to finite cell coordinates, or an error saying why not."""
+    if not math.isfinite(width) or not math.isfinite(height):
+        message = f"{what} is too large to be scaled: its extent is {width:g} x {height:g} units"
+        raise FitError(message)
+    if not (0 < scale < math.inf):
+        message = (
+            f"{what} is too small to be scaled: its extent is {width:g} x {height:g} units;"
+            " draw it larger"
+        )
+        raise FitError(message)
+    return scale
+
+
 def whole_cells(extent_in_cells: float) -> int:
     # A hair of tolerance keeps exact sizes (e.g. 20.0 cells) from rounding up a cell.
     return max(1, math.ceil(extent_in_cells - 1e-9))
@@ -89,8 +121,13 @@ def place_drawing(
 ) -> Placement:
     """Scale and place a drawing with ink box (xmin, ymin, xmax, ymax), y pointing down."""
     xmin, ymin, xmax, ymax = bounds
-    scale = fit_scale(xmax - xmin, ymax - ymin, geometry, fit, what)
+    width, height = xmax - xmin, ymax - ymin
+    if not math.isfinite(width) or not math.isfinite(height):
+        _checked_scale(0.0, width, height, what)
+    scale = _checked_scale(fit_scale(width, height, geometry, fit, what), width, height, what)
     columns = whole_cells((xmax - xmin) * scale)
     rows = whole_cells((ymax - ymin) * scale)
-    left, top = box_origin(columns, rows, geometry, offset, what)
+    larger = "use a smaller --fit or a smaller --square (more cells)"
+    hint = misfit_hint(columns, rows, geometry, larger)
+    left, top = box_origin(columns, rows, geometry, offset, what, hint)
     return Placement(scale, xmin, ymin, left, top, columns, rows)

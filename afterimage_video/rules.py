@@ -8,8 +8,9 @@ way the paper names them; intensities are display intensities in [0, 1].
 from __future__ import annotations
 
 import itertools
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -27,24 +28,63 @@ class Pair:
 
 
 @dataclass(frozen=True)
+class SideIndex:
+    """The pairs of a rule set by one side's intensity (bias or trigger), built once.
+
+    `values` is the set B (or T) dark to light; `pairs` lists each value's pairs
+    in the rule set's order; `ranks` the levels each value leads to; `sources`
+    the values that lead to each level, dark to light.
+    """
+
+    values: tuple[float, ...]
+    pairs: Mapping[float, tuple[Pair, ...]]
+    ranks: Mapping[float, frozenset[int]]
+    sources: Mapping[int, tuple[float, ...]]
+
+
+def _side_index(pairs: Sequence[Pair], side: Callable[[Pair], float]) -> SideIndex:
+    by_value: dict[float, list[Pair]] = {}
+    by_rank: dict[int, set[float]] = {}
+    for pair in pairs:
+        by_value.setdefault(side(pair), []).append(pair)
+        by_rank.setdefault(pair.rank, set()).add(side(pair))
+    return SideIndex(
+        values=tuple(sorted(by_value)),
+        pairs={value: tuple(found) for value, found in by_value.items()},
+        ranks={value: frozenset(p.rank for p in found) for value, found in by_value.items()},
+        sources={rank: tuple(sorted(values)) for rank, values in by_rank.items()},
+    )
+
+
+@dataclass(frozen=True)
 class RuleSet:
     name: str
     pairs: tuple[Pair, ...]
 
-    @property
+    @cached_property
     def levels(self) -> int:
         """|A|, the number of afterimage intensities the rule set produces."""
         return max(pair.rank for pair in self.pairs)
 
+    @cached_property
+    def bias_index(self) -> SideIndex:
+        """The pairs by bias intensity (computed once: the properties ask for it often)."""
+        return _side_index(self.pairs, lambda pair: pair.bias)
+
+    @cached_property
+    def trigger_index(self) -> SideIndex:
+        """The pairs by trigger intensity."""
+        return _side_index(self.pairs, lambda pair: pair.trigger)
+
     @property
     def bias_intensities(self) -> tuple[float, ...]:
         """The set B of Section 2.4.1, dark to light."""
-        return tuple(sorted({pair.bias for pair in self.pairs}))
+        return self.bias_index.values
 
     @property
     def trigger_intensities(self) -> tuple[float, ...]:
         """The set T of Section 2.4.1, dark to light."""
-        return tuple(sorted({pair.trigger for pair in self.pairs}))
+        return self.trigger_index.values
 
     def pairs_for_rank(self, rank: int) -> tuple[Pair, ...]:
         return tuple(pair for pair in self.pairs if pair.rank == rank)
@@ -88,23 +128,30 @@ def rule_set_from_triples(name: str, triples: Sequence[Any], where: str) -> Rule
     return rules
 
 
+def _shown(value: Any) -> str:
+    """A value from a file as it appears in a message, cut short if it is long."""
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
 def _checked_pair(raw: Any, where: str, index: int) -> Pair:
     if not isinstance(raw, Sequence) or isinstance(raw, str) or len(raw) != 3:
-        message = f"{where}: pair {index} is {raw!r}; write it as [bias, trigger, level]"
+        message = f"{where}: pair {index} is {_shown(raw)}; write it as [bias, trigger, level]"
         raise RuleSetError(message)
     bias, trigger, rank = raw
+    shown = _shown(raw)
     for label, value in (("bias", bias), ("trigger", trigger)):
         if isinstance(value, bool) or not isinstance(value, int | float):
-            message = f"{where}: pair {index} {raw!r}: {label} {value!r} is not a number"
+            message = f"{where}: pair {index} {shown}: {label} {_shown(value)} is not a number"
             raise RuleSetError(message)
         if not 0 <= value <= 1:
             message = (
-                f"{where}: pair {index} {raw!r}: {label} {value} is outside [0, 1];"
+                f"{where}: pair {index} {shown}: {label} {value} is outside [0, 1];"
                 " intensities run from 0 (black) to 1 (white)"
             )
             raise RuleSetError(message)
     if isinstance(rank, bool) or not isinstance(rank, int) or rank < 1:
-        message = f"{where}: pair {index} {raw!r}: level {rank!r} must be a whole number >= 1"
+        message = f"{where}: pair {index} {shown}: level {_shown(rank)} must be a whole number >= 1"
         raise RuleSetError(message)
     return Pair(float(bias), float(trigger), rank)
 

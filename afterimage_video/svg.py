@@ -32,8 +32,10 @@ drawing's size.
 
 from __future__ import annotations
 
+import codecs
 import math
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from xml.parsers import expat
@@ -41,8 +43,8 @@ from xml.parsers import expat
 from fontTools.misc.transform import Transform
 from fontTools.pens.recordingPen import RecordingPen
 from fontTools.svgLib.path import parse_path
-from PIL import ImageColor
 
+from .csscolour import parse_colour
 from .errors import ShapeError
 from .lightness import rgb_lightness
 from .raster import (
@@ -59,9 +61,12 @@ from .stroke import CAPS, StrokeStyle, stroke_outline
 
 SVG_NS = "http://www.w3.org/2000/svg"
 MAX_BYTES = 4 * 1024 * 1024
-MAX_ELEMENTS = 10_000
+MAX_ELEMENTS = 5_000
 MAX_DEPTH = 64
-MAX_POINTS = 400_000
+MAX_POINTS = 100_000
+# Coordinates, in user units and after transforms, lie within +-MAX_COORDINATE: two such
+# numbers never overflow when subtracted or summed, so a drawing's size is always finite.
+MAX_COORDINATE = 1e15
 
 CONTAINERS = frozenset({"g", "a"})
 SHAPES = frozenset({"path", "rect", "circle", "ellipse", "line", "polyline", "polygon"})
@@ -90,6 +95,20 @@ NOT_DRAWN = frozenset(
         "cursor",
     }
 )
+# What to do with an element that is not drawn here, in words an editor's menus use.
+UNSUPPORTED_ADVICE = {
+    "svg": (
+        "remove the inner <svg> wrapper, or replace it with a <g> (a transform="
+        '"translate(x, y)" for its x and y, and its viewBox scale if it has one)'
+    ),
+    "text": "convert the text to paths (Inkscape: Path > Object to Path)",
+    "tspan": "convert the text to paths (Inkscape: Path > Object to Path)",
+    "textPath": "convert the text to paths (Inkscape: Path > Object to Path)",
+    "use": ("replace it with a copy of what it refers to (Inkscape: Edit > Clone > Unlink Clone)"),
+    "image": "remove it (a bitmap is a target of its own: --image FILE)",
+    "foreignObject": "remove it",
+    "switch": "remove the <switch> wrapper, keeping the one child to draw",
+}
 INHERITED = (
     "fill",
     "fill-rule",
@@ -156,6 +175,7 @@ class _Node:
     svg: bool
     attrs: dict[str, str]
     line: int
+    column: int = 1
     children: list[_Node] = field(default_factory=list)
     text: list[str] = field(default_factory=list)
 
@@ -166,9 +186,102 @@ def _split_name(name: str) -> tuple[str, str]:
     return namespace, local
 
 
+# The encodings expat decodes itself, by Python's name for each: any other name in an XML
+# declaration would be handed to Python's codecs, which fail on unknown, multi-byte and
+# non-text codecs ("x", "UTF-32", "rot13") with a LookupError, ValueError or UnicodeError.
+EXPAT_ENCODINGS = {
+    "utf-8": "UTF-8",
+    "utf-16": "UTF-16",
+    "utf-16-le": "UTF-16LE",
+    "utf-16-be": "UTF-16BE",
+    "iso8859-1": "ISO-8859-1",
+    "ascii": "US-ASCII",
+}
+DECLARATION_RE = re.compile(r"\s*<\?xml(?=\s)(.*?)\?>", re.DOTALL)
+ENCODING_RE = re.compile(r"\bencoding\s*=\s*([\"'])(.*?)\1", re.DOTALL)
+ENCODING_NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9._-]{0,39}")
+
+
+def _byte_family(data: bytes) -> str:
+    """The Python codec that reads the XML declaration: UTF-16 by its BOM or first '<', or
+    latin-1, which reads the ASCII of any 8-bit encoding's declaration byte for byte."""
+    if data.startswith((b"\xfe\xff", b"\x00<")):
+        return "utf-16-be"
+    if data.startswith((b"\xff\xfe", b"<\x00")):
+        return "utf-16-le"
+    return "latin-1"
+
+
+def _declared_encoding(data: bytes) -> str | None:
+    """The encoding named in the XML declaration, or None where there is none."""
+    text = data.decode(_byte_family(data), "replace").removeprefix("\ufeff")
+    text = text.removeprefix("\u00ef\u00bb\u00bf")  # a UTF-8 BOM read as latin-1
+    declaration = DECLARATION_RE.match(text)
+    if declaration is None:
+        return None
+    encoding = ENCODING_RE.search(declaration.group(1))
+    return None if encoding is None else encoding.group(2)
+
+
+def xml_encoding(data: bytes, name: str) -> str | None:
+    """The encoding to give expat for the document, None to let it read the declaration itself.
+
+    A declared name that expat knows is left to expat (which also checks it
+    against the bytes); an alias of one, such as "utf8" or "latin1", is given to
+    expat as the encoding it names; any other is refused. So expat never asks
+    Python's codecs for an encoding.
+    """
+    declared = _declared_encoding(data)
+    if declared is None or declared.upper() in EXPAT_ENCODINGS.values():
+        return None
+    known = None
+    if ENCODING_NAME_RE.fullmatch(declared):
+        try:
+            known = EXPAT_ENCODINGS.get(codecs.lookup(declared).name)
+        except LookupError:
+            known = None
+    if known is None:
+        message = (
+            f"{name}: unsupported encoding {_short(declared)!r} in the XML declaration;"
+            " save the file as UTF-8 (UTF-8, UTF-16, ISO-8859-1 and US-ASCII are read)"
+        )
+        raise ShapeError(message)
+    return known
+
+
+def _error_context(
+    data: bytes, encoding: str | None, error: expat.ExpatError, open_: list[_Node]
+) -> str:
+    """Which element a well-formedness error is in: the tag a mismatched end tag closes, the
+    start tag being read, or the innermost element still open."""
+    # Decoded as expat reads it, the BOM kept: expat counts it as a column of line 1.
+    family = _byte_family(data)
+    codec = family if family != "latin-1" else encoding or _declared_encoding(data) or "utf-8"
+    lines = re.split(r"\r\n|\r|\n", data.decode(codec, "replace"))
+    if error.lineno > len(lines):
+        return ""
+    at = sum(len(line) + 1 for line in lines[: error.lineno - 1]) + error.offset
+    text = "\n".join(lines)
+    inner = open_[-1] if open_ else None
+    opened = (
+        "" if inner is None else f"<{inner.tag}> opened at line {inner.line}, column {inner.column}"
+    )
+    if error.code == expat.errors.codes[expat.errors.XML_ERROR_TAG_MISMATCH] and inner:
+        closing = re.match(r"[^\s>]{1,40}", text[at:])
+        return f": </{closing.group(0) if closing else '?'}> closes {opened}"
+    start = text.rfind("<", 0, at)
+    tag = re.match(r"<([A-Za-z_:][^\s/>]{0,40})[^>]*\Z", text[start:at]) if start >= 0 else None
+    if tag is not None:
+        line = text.count("\n", 0, start) + 1
+        column = start - (text.rfind("\n", 0, start) + 1) + 1
+        return f" in <{tag.group(1)}> starting at line {line}, column {column}"
+    return "" if inner is None else f" inside {opened}"
+
+
 def parse_xml(data: bytes, name: str) -> _Node:
     """The element tree, built by expat with every entity declaration refused."""
-    parser = expat.ParserCreate(namespace_separator=" ")
+    encoding = xml_encoding(data, name)
+    parser = expat.ParserCreate(encoding, namespace_separator=" ")
     parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
     stack: list[_Node] = []
     roots: list[_Node] = []
@@ -197,7 +310,7 @@ def parse_xml(data: bytes, name: str) -> _Node:
         # A file without xmlns (hand-written) is taken as SVG throughout.
         in_svg = namespace == SVG_NS or namespace == root_namespace == ""
         own = {key: value for key, value in attrs.items() if " " not in key}
-        node = _Node(local, in_svg, own, parser.CurrentLineNumber)
+        node = _Node(local, in_svg, own, parser.CurrentLineNumber, parser.CurrentColumnNumber + 1)
         (stack[-1].children if stack else roots).append(node)
         stack.append(node)
 
@@ -231,7 +344,8 @@ def parse_xml(data: bytes, name: str) -> _Node:
     except expat.ExpatError as error:
         reason = expat.ErrorString(error.code)
         where = f"{name} line {error.lineno}, column {error.offset + 1}"
-        message = f"{where}: not well-formed XML: {reason}"
+        context = _error_context(data, encoding, error, stack)
+        message = f"{where}: not well-formed XML: {reason}{context}"
         raise ShapeError(message) from None
     if not roots or roots[0].tag != "svg" or not roots[0].svg:
         found = f"<{roots[0].tag}>" if roots else "nothing"
@@ -357,9 +471,9 @@ def parse_transform(text: str, where: str) -> Transform:
 
 
 def _colour_lightness(text: str, where: str, what: str) -> float | None:
-    """A flat colour's lightness, None for none/transparent."""
+    """A flat colour's lightness, None for none, transparent or alpha 0 (see :mod:`csscolour`)."""
     value = text.strip()
-    if value.lower() in ("none", "transparent"):
+    if value.lower() == "none":
         return None
     if value.lower().startswith("url("):
         message = (
@@ -367,17 +481,19 @@ def _colour_lightness(text: str, where: str, what: str) -> float | None:
             " a level is a flat colour"
         )
         raise ShapeError(message)
-    try:
-        rgb = ImageColor.getrgb(value)
-    except ValueError:
-        message = f"{where}: {what} {_short(value)!r} is not a colour"
-        raise ShapeError(message) from None
-    if len(rgb) == 4 and rgb[3] == 0:
-        return None
-    if len(rgb) == 4 and rgb[3] < 255:
-        message = f"{where}: {what} {value!r} is partly transparent; use a flat colour"
+    colour = parse_colour(value)
+    if colour is None:
+        message = (
+            f"{where}: {what} {_short(value)!r} is not a colour (a name, #rgb, #rrggbb,"
+            " rgb(), rgba(), hsl() or hsla())"
+        )
         raise ShapeError(message)
-    return rgb_lightness(rgb[0], rgb[1], rgb[2])
+    if colour.alpha == 0:
+        return None
+    if colour.alpha < 1:
+        message = f"{where}: {what} {_short(value)!r} is partly transparent; use a flat colour"
+        raise ShapeError(message)
+    return rgb_lightness(colour.red, colour.green, colour.blue)
 
 
 def _opacity(text: str, where: str, what: str) -> float:
@@ -445,7 +561,7 @@ def _cascade(parent: _Style, declared: dict[str, str], where: str) -> _Style:
     if "color" in given and given["color"].lower() != "currentcolor":
         color = given["color"]
         _colour_lightness(color, where, "color")
-    changes["color"] = color
+        changes["color"] = color
     for key in ("fill", "stroke"):
         if key in given:
             changes[key] = color if given[key].lower() == "currentcolor" else given[key]
@@ -477,6 +593,8 @@ def _cascade(parent: _Style, declared: dict[str, str], where: str) -> _Style:
     if "visibility" in given:
         shown = {"visible": "visible", "hidden": "hidden", "collapse": "hidden"}
         changes["visible"] = _choice(given["visibility"], shown, where, "visibility") == "visible"
+    if not changes:
+        return parent  # most elements declare nothing of their own
     return replace(parent, **changes)  # type: ignore[arg-type]
 
 
@@ -597,8 +715,9 @@ def _path(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
     except (ValueError, IndexError, ZeroDivisionError, OverflowError, TypeError) as error:
         message = f"{where}: bad path data: {_short(str(error))}"
         raise ShapeError(message) from None
-    ops = [(op, tuple((float(x), float(y)) for x, y in args)) for op, args in pen.value]
-    if not all(math.isfinite(v) for _, args in ops for point in args for v in point):
+    # svgLib's points are pairs of floats already.
+    ops: list[PenOp] = [(op, tuple(args)) for op, args in pen.value]
+    if not math.isfinite(sum(v for _, args in ops for point in args for v in point)):
         message = f"{where}: path data has a number too large"
         raise ShapeError(message)
     return ops
@@ -672,6 +791,21 @@ def _viewport(root: _Node, name: str) -> Viewport | None:
     return 0.0, 0.0, size[0], size[1]
 
 
+def _check_coordinates(ops: Sequence[PenOp], where: str, after: str) -> None:
+    """Every coordinate within +-MAX_COORDINATE (a NaN or an infinity is not)."""
+    values = [value for _, points in ops for point in points for value in point]
+    # A finite sum means no NaN and no infinity, so that min and max can be trusted.
+    if values and not (
+        math.isfinite(sum(values))
+        and -MAX_COORDINATE <= min(values) <= max(values) <= MAX_COORDINATE
+    ):
+        limit = f"{MAX_COORDINATE:.0e}".replace("e+", "e")
+        message = (
+            f"{where}: a coordinate beyond +-{limit} user units{after}; scale the drawing down"
+        )
+        raise ShapeError(message)
+
+
 def _shape(node: _Node, style: _Style, ctm: Transform, where: str, drawing: _Drawing) -> None:
     """A shape's fill, then its stroke (SVG's painting order), in the drawing's coordinates."""
     if not style.visible:
@@ -679,11 +813,13 @@ def _shape(node: _Node, style: _Style, ctm: Transform, where: str, drawing: _Dra
     ops = GEOMETRY[node.tag](node, where, drawing.viewport)
     if not ops:
         return
+    _check_coordinates(ops, where, "")
     fill = None
     if node.tag != "line" and style.fill_opacity > 0:
         fill = _colour_lightness(style.fill, where, "fill")
     if fill is not None:
         outline = Outline(record(ops, ctm), where, even_odd=style.even_odd)
+        _check_coordinates(outline.ops, where, " after transforms")
         first = not drawing.paints and drawing.canvas is None
         if first and node.tag == "rect" and drawing.covers_viewport(outline.ops):
             drawing.canvas = fill
@@ -704,7 +840,9 @@ def _shape(node: _Node, style: _Style, ctm: Transform, where: str, drawing: _Dra
                 " this stroke; simplify the drawing"
             )
             raise ShapeError(message)
-        drawing.add(Outline(record(outline_ops, ctm), f"{where} stroke", union=True), stroke)
+        stroked = Outline(record(outline_ops, ctm), f"{where} stroke", union=True)
+        _check_coordinates(stroked.ops, f"{where} stroke", " with its width and transforms")
+        drawing.add(stroked, stroke)
 
 
 def _walk(node: _Node, style: _Style, ctm: Transform, drawing: _Drawing) -> None:
@@ -722,7 +860,8 @@ def _walk(node: _Node, style: _Style, ctm: Transform, drawing: _Drawing) -> None
             continue
         if child.tag not in CONTAINERS and child.tag not in SHAPES:
             supported = ", ".join(sorted(CONTAINERS | SHAPES))
-            message = f"{where} is not supported (convert it to paths); supported: {supported}"
+            advice = UNSUPPORTED_ADVICE.get(child.tag, "remove it or convert it to paths")
+            message = f"{where} is not supported: {advice}; supported: {supported}"
             raise ShapeError(message)
         declared = _declarations(child, where)
         if _hidden(declared, where):

@@ -26,10 +26,10 @@ from typing import Any
 
 import numpy as np
 
-from .asciigrid import BACKGROUND, DEFAULT_LEGEND, LegendValue, grid_layer, read_grid_file
+from .asciigrid import BACKGROUND, LegendValue, grid_file_layer
 from .bitmap import picture_layer, read_picture
 from .errors import FitError, ShapeError
-from .fit import NO_OFFSET, Offset, place_drawing
+from .fit import NO_OFFSET, Offset, no_cell_hint, place_drawing
 from .grid import Geometry
 from .layer import Grid, Layer, uniform_level
 from .lightness import nearest_level
@@ -178,9 +178,9 @@ def _svg_layer(spec: SvgTarget, geometry: Geometry, levels: int) -> Layer:
         message = f"{spec.label} draws nothing: its shapes have no outline"
         raise FitError(message)
     placement = place_drawing(bounds, geometry, spec.fit, spec.offset, spec.label)
-    layer = paint_cells(paints, placement, geometry, levels, background)
+    layer = paint_cells(paints, placement, geometry, levels, background, spec.label)
     if not layer.drawn.any():
-        message = f"{spec.label} covers no cell at this size; use a larger --fit"
+        message = f"{spec.label} covers no cell: {no_cell_hint(spec.fit)}"
         raise FitError(message)
     return layer
 
@@ -201,9 +201,8 @@ def _image_layer(spec: ImageTarget, geometry: Geometry, levels: int) -> Layer:
 
 def _grid_layer(spec: GridTarget, geometry: Geometry, levels: int) -> Layer:
     background = _checked_level(spec.background, 1, levels, f"{spec.label}: background")
-    legend = DEFAULT_LEGEND if spec.legend is None else dict(spec.legend)
-    lines = read_grid_file(spec.path)
-    return grid_layer(lines, str(spec.path), legend, geometry, levels, background, spec.offset)
+    legend = None if spec.legend is None else dict(spec.legend)
+    return grid_file_layer(spec.path, legend, geometry, levels, background, spec.offset)
 
 
 def _pattern_layer(spec: PatternTarget, geometry: Geometry, levels: int) -> Layer:
@@ -333,11 +332,11 @@ def _letter_height(entry: Mapping[str, Any], where: str) -> float:
 
 
 def _fit(entry: Mapping[str, Any], where: str) -> int | None:
-    value = entry.get("fit", "grid")
-    if value == "grid":
+    value = entry.get("fit", "cells")
+    if value in ("cells", "grid"):
         return None
     if not _is_int(value) or value < 1:
-        message = f"{where}: 'fit' must be \"grid\" or a whole number of cells >= 1, not {value!r}"
+        message = f"{where}: 'fit' must be \"cells\" or a whole number of cells >= 1, not {value!r}"
         raise ShapeError(message)
     return int(value)
 

@@ -37,7 +37,7 @@ TARGET_OPTIONS = (
     ("--text", "text", "WORD", "a word"),
     ("--svg", "svg", "FILE", "an SVG drawing; fill greys/colours pick levels by lightness"),
     ("--image", "image", "FILE", "a bitmap (PNG, JPEG, ...); greys quantised to the levels"),
-    ("--grid", "grid", "FILE", "an ASCII grid: digits 1-9 are ranks, '.' and ' ' background"),
+    ("--grid", "grid", "FILE", "an ASCII grid: digits 1-9 or the file's 'legend:' lines"),
     (
         "--pattern",
         "pattern",
@@ -63,7 +63,8 @@ class TargetAction(argparse.Action):
         setattr(namespace, self.dest, targets)
 
 
-GRID_FIT = "grid"
+# The value --fit takes for "fit the grid of cells"; None stays "not given".
+FIT_CELLS = "cells"
 
 
 def _short_digits(text: str) -> bool:
@@ -72,11 +73,11 @@ def _short_digits(text: str) -> bool:
 
 
 def parse_fit(text: str) -> int | str:
-    """'grid' (fit the grid, leaving a margin) or N, the drawing's larger side in cells."""
-    if text == GRID_FIT:
-        return GRID_FIT
+    """'cells' (fit the grid of cells, leaving a margin; 'grid' too) or N, the larger side."""
+    if text in (FIT_CELLS, "grid"):
+        return FIT_CELLS
     if not _short_digits(text) or not 1 <= int(text) <= MAX_SIDE:
-        message = f"{text!r}: give 'grid' or a whole number of cells from 1 to {MAX_SIDE}"
+        message = f"{text!r}: give 'cells' or a whole number of cells from 1 to {MAX_SIDE}"
         raise argparse.ArgumentTypeError(message)
     return int(text)
 
@@ -213,8 +214,9 @@ def add_target_options(parser: argparse.ArgumentParser) -> None:
     add(
         "--fit",
         type=parse_fit,
-        metavar="grid|N",
-        help="--svg/--image size: 'grid' (default) fills the grid but a 2-cell margin;"
+        metavar="cells|N",
+        help="--svg/--image size: 'cells' (default; 'grid' too) fills the grid of cells but"
+        " a 2-cell margin;"
         " N makes the larger side N cells",
     )
     add(
@@ -266,9 +268,9 @@ def given_settings(args: argparse.Namespace) -> Given:
     for setting in TARGET_SETTINGS:
         value = getattr(args, setting.dest, None)
         if value is not None:
-            # --fit grid is given, and sets the field to None: fit the grid.
-            grid_fit = setting.flag == "--fit" and value == GRID_FIT
-            given.append((setting, None if grid_fit else value))
+            # --fit cells is given, and sets the field to None: fit the grid of cells.
+            fit_cells = setting.flag == "--fit" and value == FIT_CELLS
+            given.append((setting, None if fit_cells else value))
     return tuple(given)
 
 

@@ -89,7 +89,7 @@ def test_huge_file_is_refused_unread(tmp_path: Path) -> None:
 
 
 def test_too_many_elements_are_refused() -> None:
-    with pytest.raises(ShapeError, match="more than 10,000 elements"):
+    with pytest.raises(ShapeError, match="more than 5,000 elements"):
         _parse(SVG_OPEN + "<g/>" * svg.MAX_ELEMENTS + "</svg>")
 
 
@@ -146,7 +146,7 @@ def test_compressed_svg_is_refused() -> None:
         ('<g clip-path="url(#c)"><rect width="2" height="2"/></g>', r"<g>: clip-path"),
         ('<line x2="5" stroke="red" stroke-dasharray="2 1"/>', r"<line>: stroke-dasharray"),
         ('<rect width="2" height="2" fill-rule="odd"/>', r"<rect>: fill-rule='odd'; use one"),
-        ('<text x="1" y="1">hi</text>', r"line 2: <text> is not supported \(convert it to paths\)"),
+        ('<text x="1" y="1">hi</text>', r"line 2: <text> is not supported: convert the text"),
         ('<use href="#a"/>', r"<use> is not supported"),
         ('<image href="http://example.com/a.png"/>', r"<image> is not supported"),
         ("<style>rect { fill: red }</style>", r"line 2: <style>: CSS style sheets"),
@@ -221,3 +221,176 @@ def test_an_unnamespaced_child_of_an_svg_root_is_foreign() -> None:
 def test_a_file_without_xmlns_is_read_as_svg() -> None:
     drawing = _parse('<svg viewBox="0 0 4 4"><rect width="2" height="2" fill="white"/></svg>')
     assert [paint.lightness for paint in drawing.paints] == [1.0]
+
+
+# ---------------------------------------------------------------- encodings
+
+RECT = '<rect width="2" height="2" fill="white"/>'
+
+
+def _declared(encoding: str, text_encoding: str = "utf-8") -> bytes:
+    text = f'<?xml version="1.0" encoding="{encoding}"?>{SVG_OPEN}{RECT}</svg>'
+    return text.encode(text_encoding)
+
+
+@pytest.mark.parametrize(
+    "encoding",
+    ["x", "rot13", "hex", "base64", "zlib", "UTF-32", "utf-7", "idna", "cp1252", "utf-8-sig"],
+)
+def test_an_encoding_expat_cannot_read_itself_is_refused(encoding: str) -> None:
+    with pytest.raises(ShapeError, match=rf"^t.svg: unsupported encoding '{encoding}' in the XML"):
+        parse_svg(_declared(encoding), "t.svg")
+
+
+@pytest.mark.parametrize(
+    ("encoding", "text_encoding"),
+    [
+        ("UTF-8", "utf-8"),
+        ("utf-8", "utf-8"),
+        ("utf8", "utf-8"),
+        ("ISO-8859-1", "latin-1"),
+        ("latin1", "latin-1"),
+        ("US-ASCII", "ascii"),
+        ("ascii", "ascii"),
+        ("UTF-16", "utf-16"),
+        ("UTF-16LE", "utf-16-le"),
+        ("UTF-16BE", "utf-16-be"),
+    ],
+)
+def test_the_encodings_expat_reads_and_their_aliases(encoding: str, text_encoding: str) -> None:
+    drawing = parse_svg(_declared(encoding, text_encoding), "t.svg")
+    assert [paint.lightness for paint in drawing.paints] == [1.0]
+
+
+def test_a_latin1_document_keeps_its_characters() -> None:
+    text = f'<?xml version="1.0" encoding="latin1"?>{SVG_OPEN}<desc>caf\xe9</desc>{RECT}</svg>'
+    assert len(parse_svg(text.encode("latin-1"), "t.svg").paints) == 1
+
+
+def test_an_unsupported_encoding_in_utf16_text_is_refused_too() -> None:
+    with pytest.raises(ShapeError, match="unsupported encoding 'x'"):
+        parse_svg(_declared("x", "utf-16"), "t.svg")
+
+
+def test_a_declaration_that_does_not_match_the_bytes_is_an_xml_error() -> None:
+    with pytest.raises(ShapeError, match="encoding specified in XML declaration is incorrect"):
+        parse_svg(_declared("UTF-16", "utf-8"), "t.svg")
+
+
+def test_an_unsupported_encoding_from_the_cli_is_exit_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    drawing = tmp_path / "e.svg"
+    drawing.write_bytes(_declared("x"))
+    out = tmp_path / "k.json"
+    with pytest.raises(SystemExit) as exit_info:
+        main(["render", "--svg", str(drawing), "-o", str(out)])
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [
+        f"afterimage-video: error: {drawing}: unsupported encoding 'x' in the XML declaration;"
+        " save the file as UTF-8 (UTF-8, UTF-16, ISO-8859-1 and US-ASCII are read)"
+    ]
+    assert not out.exists()
+
+
+# ---------------------------------------------------------------- malformed XML names the element
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (
+            f'{SVG_OPEN}\n<g>\n  <rect width="5" height="5"></svg>',
+            "t.svg line 3, column 32: not well-formed XML: mismatched tag:"
+            " </svg> closes <rect> opened at line 3, column 3",
+        ),
+        (
+            f'{SVG_OPEN}<g>\n<rect width="5" height="5"\n</g></svg>',
+            "t.svg line 3, column 1: not well-formed XML: not well-formed (invalid token)"
+            " in <rect> starting at line 2, column 1",
+        ),
+        (
+            f"{SVG_OPEN}\n<desc>caf\u00e9 &nbsp;</desc></svg>",
+            "t.svg line 2, column 12: not well-formed XML: undefined entity"
+            " inside <desc> opened at line 2, column 1",
+        ),
+        (
+            f"{SVG_OPEN}<g>",
+            "t.svg line 1, column 64: not well-formed XML: no element found"
+            " inside <g> opened at line 1, column 61",
+        ),
+    ],
+)
+def test_malformed_xml_names_the_element(text: str, message: str) -> None:
+    with pytest.raises(ShapeError) as raised:
+        _parse(text)
+    assert str(raised.value) == message
+
+
+def test_a_mismatched_tag_in_utf16_is_named_too() -> None:
+    # expat counts the byte-order mark as the first column.
+    data = f"{SVG_OPEN}<g><rect/></svg>".encode("utf-16")
+    with pytest.raises(ShapeError, match=r"</svg> closes <g> opened at line 1, column 62$"):
+        parse_svg(data, "t.svg")
+
+
+# ---------------------------------------------------------------- coordinates
+
+
+@pytest.mark.parametrize(
+    ("body", "message"),
+    [
+        (
+            '<circle cx="5" cy="5" r="1e308" fill="white"/>',
+            "t.svg line 1: <circle>: a coordinate beyond +-1e15 user units; scale the drawing down",
+        ),
+        (
+            '<rect x="1e308" width="1e308" height="1" fill="white"/>',
+            "t.svg line 1: <rect>: a coordinate beyond +-1e15 user units; scale the drawing down",
+        ),
+        (
+            '<g transform="scale(1e10)"><rect width="1e10" height="1" fill="white"/></g>',
+            "t.svg line 1: <rect>: a coordinate beyond +-1e15 user units after transforms;"
+            " scale the drawing down",
+        ),
+        (
+            '<path d="M0 0 L 1 1" stroke="white" stroke-width="1e308"/>',
+            "t.svg line 1: <path> stroke: a coordinate beyond +-1e15 user units with its width"
+            " and transforms; scale the drawing down",
+        ),
+    ],
+)
+def test_coordinates_too_large_to_sum_are_refused_naming_the_element(
+    body: str, message: str
+) -> None:
+    with pytest.raises(ShapeError) as raised:
+        _parse(f"{SVG_OPEN}{body}</svg>")
+    assert str(raised.value) == message
+
+
+def test_coordinates_at_the_limit_are_drawn(tmp_path: Path) -> None:
+    # Two shapes 2e15 apart: each coordinate within the limit, their distance finite.
+    body = '<rect x="-1e15" width="1e14" height="1e14" fill="white"/>'
+    body += '<rect x="9e14" width="1e14" height="1e14" fill="white"/>'
+    ranks = target_grid(SvgTarget(write_svg(tmp_path, body), fit=20), SMALL, 2)
+    assert (ranks[:, 0] == 2).any() and (ranks[:, -1] == 2).any()
+
+
+@pytest.mark.parametrize(
+    "body",
+    [
+        '<rect width="1e-310" height="1e-310" fill="white"/>',
+        '<path d="M 0 0 L 1e-310 1e-310" stroke="white" stroke-width="1e-310"/>',
+    ],
+)
+def test_a_drawing_too_small_to_scale_is_refused(tmp_path: Path, body: str) -> None:
+    with pytest.raises(ShapeError, match=r"too small to be scaled|draws nothing"):
+        target_grid(SvgTarget(write_svg(tmp_path, body)), SMALL, 2)
+
+
+def test_a_curved_hairline_stroke_is_flattened_without_overflow(tmp_path: Path) -> None:
+    # Half the width is the flattening step: 30 units / 5e-309 overflows to infinity.
+    body = '<path d="M 0 0 C 5 10 15 10 20 0" fill="none" stroke="white" stroke-width="1e-308"/>'
+    with pytest.raises(ShapeError, match=r"covers no cell|draws nothing"):
+        target_grid(SvgTarget(write_svg(tmp_path, body)), SMALL, 2)
