@@ -22,42 +22,25 @@ MAX_TOML_BYTES = 1024 * 1024
 MAX_TOML_DEPTH = 32
 
 
-def read_limited(path: Path, limit: int, what: str) -> bytes:
-    """The file's bytes; an error naming the file if it is missing, unreadable or over `limit`."""
+def read_limited(
+    path: Path, limit: int, what: str, error: type[AfterimageError] = ShapeError
+) -> bytes:
+    """The file's bytes, at most `limit`: `error` naming the file if it is missing, unreadable
+    or larger. Reading `limit` + 1 bytes tells a larger file (or /dev/zero) without reading it."""
     try:
         with path.open("rb") as handle:
             data = handle.read(limit + 1)
     except FileNotFoundError:
         message = f"{path}: {what} file not found"
-        raise ShapeError(message) from None
+        raise error(message) from None
     except IsADirectoryError:
         message = f"{path}: is a folder; give the {what} file itself"
-        raise ShapeError(message) from None
-    except OSError as error:
-        message = f"{path}: cannot read the {what} file: {error.strerror}"
-        raise ShapeError(message) from None
-    if len(data) > limit:
-        message = f"{path}: larger than {limit:,} bytes, the limit for {what} files"
-        raise ShapeError(message)
-    return data
-
-
-def _toml_bytes(path: Path, what: str, error: type[AfterimageError]) -> bytes:
-    """At most MAX_TOML_BYTES + 1 bytes, so that a larger file (or /dev/zero) is known as such."""
-    try:
-        with path.open("rb") as handle:
-            data = handle.read(MAX_TOML_BYTES + 1)
-    except FileNotFoundError:
-        message = f"{path}: cannot read {what}: no such file"
-        raise error(message) from None
-    except IsADirectoryError:
-        message = f"{path}: cannot read {what}: is a folder"
         raise error(message) from None
     except OSError as problem:
-        message = f"{path}: cannot read {what}: {problem.strerror}"
+        message = f"{path}: cannot read the {what} file: {problem.strerror}"
         raise error(message) from None
-    if len(data) > MAX_TOML_BYTES:
-        message = f"{path}: larger than {MAX_TOML_BYTES:,} bytes, the limit for {what} files"
+    if len(data) > limit:
+        message = f"{path}: larger than {limit:,} bytes, the limit for {what} files"
         raise error(message)
     return data
 
@@ -83,7 +66,7 @@ def nesting_depth(value: Any) -> int:
 
 def read_toml(path: Path, what: str, error: type[AfterimageError]) -> dict[str, Any]:
     """A TOML document; `error` raised with a message naming the file if it cannot be read."""
-    data = _toml_bytes(path, what, error)
+    data = read_limited(path, MAX_TOML_BYTES, what, error)
     too_deep = (
         f"{path}: arrays or tables nested more than {MAX_TOML_DEPTH} deep; a {what} file"
         " needs only a few levels"

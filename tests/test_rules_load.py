@@ -76,5 +76,5 @@ def test_unknown_name_lists_the_built_ins() -> None:
 
 
 def test_missing_file_is_named(tmp_path: Path) -> None:
-    with pytest.raises(RuleSetError, match=r"nope.toml: cannot read"):
+    with pytest.raises(RuleSetError, match=r"nope.toml: rule set file not found"):
         resolve_rule_set(str(tmp_path / "nope.toml"))
