@@ -39,18 +39,18 @@ from .presets import (
 )
 from .rules import BUILTIN_RULE_SETS, resolve_rule_set
 from .rules_report import list_text, report_document, report_text
-from .target_options import add_target_options, sequence_targets
+from .target_options import add_target_options, number_argument, sequence_targets
 from .timeline import ORDERS, parse_seconds, parse_seconds_list
 
 PROG = "afterimage-video"
 
 
 class Parser(argparse.ArgumentParser):
-    """argparse, but every error line starts with the program's name, subcommand or not."""
+    """argparse, but an error is one line starting with the program's name, subcommand or
+    not, and a pointer to the help instead of the usage, which for `render` is 16 lines."""
 
     def error(self, message: str) -> NoReturn:
-        self.print_usage(sys.stderr)
-        self.exit(2, f"{PROG}: error: {message}\n")
+        self.exit(2, f"{PROG}: error: {message}\n(see: {self.prog} --help)\n")
 
 
 def build_parser() -> Parser:
@@ -154,16 +154,7 @@ def bounded(bound: limits.WholeRange) -> Callable[[str], int]:
     return parse
 
 
-def parse_crf(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        message = f"crf {text!r} is not a number"
-        raise argparse.ArgumentTypeError(message) from None
-    problem = limits.crf_problem(value)
-    if problem is not None:
-        raise argparse.ArgumentTypeError(problem)
-    return value
+parse_crf = number_argument(limits.crf_problem, "crf {text} is not a number")
 
 
 def _add_render(render_parser: argparse.ArgumentParser) -> None:

@@ -14,7 +14,7 @@ kinds would change nothing, so it is refused.
 from __future__ import annotations
 
 import argparse
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -113,16 +113,28 @@ def parse_level(text: str) -> int:
     return int(text)
 
 
-def parse_letter_height(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        message = f"{text!r}: give the capital height as a number of cells, e.g. 10 or 7.5"
-        raise argparse.ArgumentTypeError(message) from None
-    problem = letter_height_problem(value)
-    if problem is not None:
-        raise argparse.ArgumentTypeError(problem)
-    return value
+def number_argument(
+    problem: Callable[[object], str | None], unreadable: str
+) -> Callable[[str], float]:
+    """An argparse type: a number that `problem` accepts; `unreadable` says what to give
+    when the text is no number at all ({text} stands for it)."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(unreadable.format(text=repr(text))) from None
+        message = problem(value)
+        if message is not None:
+            raise argparse.ArgumentTypeError(message)
+        return value
+
+    return parse
+
+
+parse_letter_height = number_argument(
+    letter_height_problem, "{text}: give the capital height as a number of cells, e.g. 10 or 7.5"
+)
 
 
 def parse_pattern(spec: str) -> PatternTarget:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import batch_helpers
 import pytest
+from errorlines import the_error_line
 from videotools import decode
 
 from afterimage_video import batch
@@ -134,7 +135,7 @@ def test_an_unexpected_exception_is_that_presets_failure_with_its_traceback(
     err = capsys.readouterr().err
     assert "Traceback (most recent call last)" in err and "export_with_a_bug" in err
     assert "one: failed (unexpected KeyError: 'no such key'" in err
-    assert err.strip().splitlines()[-1].startswith("afterimage-video: error: one: unexpected")
+    assert the_error_line(err).startswith("afterimage-video: error: one: unexpected")
     assert (out / "two.gif").is_file() and not (out / "one.mp4").exists()
 
 

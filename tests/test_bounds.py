@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import pytest
+from errorlines import the_error_line
 from PIL import Image
 
 from afterimage_video.cli import main
@@ -24,7 +25,7 @@ def error_line(capsys: pytest.CaptureFixture[str], *args: str | Path) -> str:
     assert exit_info.value.code == 2
     err = capsys.readouterr().err
     assert "Traceback" not in err
-    last = err.strip().splitlines()[-1]
+    last = the_error_line(err)
     assert last.startswith("afterimage-video: error: ")
     return last
 

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from errorlines import the_error_line
 
 
 @pytest.mark.parametrize(
@@ -27,9 +28,7 @@ def test_bad_input_exits_2_with_one_error_line_and_writes_nothing(
     out = tmp_path / "out" / "clip.mp4"
     status, _, err = run_cli("render", *argv, "--stills", tmp_path / "stills", "-o", out)
     assert status == 2
-    last = err.strip().splitlines()[-1]
-    assert last.startswith("afterimage-video: error: ")
-    assert named in last
+    assert named in the_error_line(err)
     assert "Traceback" not in err
     assert not (tmp_path / "stills").exists() or not any((tmp_path / "stills").iterdir())
     assert not out.with_suffix(".json").exists()
@@ -52,7 +51,7 @@ def test_argparse_errors_use_the_same_form() -> None:
         check=False,
     )
     assert result.returncode == 2
-    assert result.stderr.strip().splitlines()[-1].startswith("afterimage-video: error: ")
+    assert the_error_line(result.stderr).startswith("afterimage-video: error: ")
     assert "'many'" in result.stderr
 
 
@@ -60,3 +59,12 @@ def test_nothing_to_write_is_an_error(run_cli) -> None:
     status, _, err = run_cli("render", "--text", "hi")
     assert status == 2
     assert "give -o OUT and/or --stills DIR" in err
+
+
+def test_an_option_error_is_one_line_and_a_pointer_to_the_help(run_cli) -> None:
+    status, _, err = run_cli("render", "--text", "hi", "--crf", "abc")
+    assert status == 2
+    assert err.splitlines() == [
+        "afterimage-video: error: argument --crf: crf 'abc' is not a number",
+        "(see: afterimage-video render --help)",
+    ]

@@ -13,6 +13,7 @@ from pathlib import Path
 import imageio_ffmpeg
 import numpy as np
 import pytest
+from errorlines import the_error_line
 from PIL import Image
 from videotools import away_from_crosshair, cell_centres, decode
 
@@ -112,7 +113,7 @@ def test_bad_video_options_exit_2_and_leave_existing_outputs_alone(
     with pytest.raises(SystemExit) as caught:
         main(["render", *text_args(block_font, "hi"), *SMALL, *SHORT, *extra, "-o", str(out)])
     assert caught.value.code == 2
-    last = capsys.readouterr().err.strip().splitlines()[-1]
+    last = the_error_line(capsys.readouterr().err)
     assert last.startswith("afterimage-video: error: ") and complaint in last
     assert out.read_bytes() == b"earlier good output"
     assert out.with_suffix(".json").read_text() == "{}"

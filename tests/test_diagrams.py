@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from errorlines import the_error_line
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from PIL import Image
@@ -176,7 +177,7 @@ def test_cli_refuses_other_formats_and_writes_nothing(
     with pytest.raises(SystemExit) as exit_:
         main(["rules", "diagram", "f6", "-o", str(good), "-o", str(bad)])
     assert exit_.value.code == 2
-    last = capsys.readouterr().err.strip().splitlines()[-1]
+    last = the_error_line(capsys.readouterr().err)
     assert (
         last == f"afterimage-video: error: {bad}: a diagram is written as .png or .svg, not '.jpg'"
     )

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from errorlines import the_error_line
 
 from afterimage_video.cli import main
 
@@ -230,7 +231,7 @@ def test_bad_rule_set_files_are_refused_naming_file_pair_and_rule(
     path = write(tmp_path, text)
     status, out, err = run(["rules", "show", str(path)], capsys)
     assert status == 2 and out == ""
-    last = err.strip().splitlines()[-1]
+    last = the_error_line(err)
     assert last.startswith(f"afterimage-video: error: {path}: ")
     for needle in needles:
         assert needle in last, (needle, last)

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from errorlines import the_error_line
 from PIL import Image
 from shapes_helpers import DATA, golden, write_svg
 
@@ -28,9 +29,7 @@ def _error(capsys: pytest.CaptureFixture[str], *args: str) -> str:
     with pytest.raises(SystemExit) as exit_info:
         main(["render", *SMALL_ARGS, *args])
     assert exit_info.value.code == 2
-    lines = capsys.readouterr().err.strip().splitlines()
-    assert lines[-1].startswith("afterimage-video: error: ")
-    return lines[-1]
+    return the_error_line(capsys.readouterr().err)
 
 
 def test_targets_keep_the_command_line_order(tmp_path: Path) -> None:

@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from errorlines import the_error_line
 from fontTools.fontBuilder import FontBuilder
 from fontTools.pens.ttGlyphPen import TTGlyphPen
 from PIL import Image
@@ -160,7 +161,7 @@ def test_bad_crop_writes_nothing_and_keeps_an_old_sheet(
     with pytest.raises(SystemExit) as exit_:
         main(args)
     assert exit_.value.code == 2
-    last = capsys.readouterr().err.strip().splitlines()[-1]
+    last = the_error_line(capsys.readouterr().err)
     assert last == (
         "afterimage-video: error: sheet crop 900x100 must be at least 1x1 and fit the 800x600"
         " images"
@@ -190,7 +191,7 @@ def test_render_refuses_a_rule_set_that_contradicts_the_model(
         main(args)
     assert exit_.value.code == 2
     err = capsys.readouterr().err
-    last = err.strip().splitlines()[-1]
+    last = the_error_line(err)
     assert last.startswith(
         "afterimage-video: error: rule set 'swapped' contradicts the naive model of Section 2.3:"
         " pairs (1, 0.25) -> a2 and (0, 0.25) -> a1 break Prop. 1"

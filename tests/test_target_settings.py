@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from errorlines import the_error_line
 from PIL import Image
 from shapes_helpers import DATA
 
@@ -53,7 +54,7 @@ def refusal(capsys: pytest.CaptureFixture[str], tmp_path: Path, *args: str | Pat
     assert exit_info.value.code == 2
     err = capsys.readouterr().err
     assert "Traceback" not in err and not out.exists()
-    return err.strip().splitlines()[-1]
+    return the_error_line(err)
 
 
 PRESET_TEXT = (TextTarget("hello"), TextTarget("world", letter_height=8.0, level=1))

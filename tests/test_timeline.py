@@ -8,6 +8,7 @@ from fractions import Fraction
 from pathlib import Path
 
 import pytest
+from errorlines import the_error_line
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -150,7 +151,7 @@ def test_two_durations_for_one_target_on_the_command_line(run_cli, tmp_path: Pat
         "render", "--pattern", "solid:2", "--trigger-seconds", "1.5,5", "-o", tmp_path / "x.mp4"
     )
     assert status == 2
-    assert err.strip().splitlines()[-1] == (
+    assert the_error_line(err) == (
         "afterimage-video: error: --trigger-seconds: trigger durations 1.5,5: 2 values for"
         " 1 trigger image; give one value"
     )

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from errorlines import the_error_line
 
 from afterimage_video.cli import main
 from afterimage_video.errors import FitError
@@ -19,7 +20,7 @@ def misfit_line(capsys: pytest.CaptureFixture[str], tmp_path: Path, *args: str) 
     with pytest.raises(SystemExit) as exit_info:
         main(["render", *args, "-o", str(tmp_path / "word.json")])
     assert exit_info.value.code == 2
-    return capsys.readouterr().err.strip().splitlines()[-1]
+    return the_error_line(capsys.readouterr().err)
 
 
 def suggested(line: str) -> tuple[int, int, int, int | None]:
