@@ -35,25 +35,30 @@ def write_svg(
     return path
 
 
-def bars_font(path: Path) -> Path:
-    """A font whose 'I' is a bar 200 x 1000 units (advance 300) and cap height 1000.
+def bar_font(path: Path, width: int = 200, advance: int = 300, family: str = "Bars") -> Path:
+    """A font whose only letter, 'I', is a bar `width` x 1000 units, on a cap height of 1000.
 
-    At letter height 10 a unit is 1/100 cell: 'I' is 2 x 10 cells, and "II"
-    is two such bars with one empty column between them, 5 cells wide.
+    At letter height 10 a unit is 1/100 cell, so the bar covers whole cells and tests depend
+    on no installed font.
     """
     builder = FontBuilder(1000, isTTF=True)
     builder.setupGlyphOrder([".notdef", "I"])
     builder.setupCharacterMap({ord("I"): "I"})
     pen = TTGlyphPen(None)
-    for x, y in ((0, 0), (0, 1000), (200, 1000), (200, 0)):
+    for x, y in ((0, 0), (0, 1000), (width, 1000), (width, 0)):
         (pen.moveTo if (x, y) == (0, 0) else pen.lineTo)((x, y))
     pen.closePath()
-    bar = pen.glyph()
-    builder.setupGlyf({".notdef": TTGlyphPen(None).glyph(), "I": bar})
-    builder.setupHorizontalMetrics({".notdef": (300, 0), "I": (300, 0)})
+    builder.setupGlyf({".notdef": TTGlyphPen(None).glyph(), "I": pen.glyph()})
+    builder.setupHorizontalMetrics({".notdef": (advance, 0), "I": (advance, 0)})
     builder.setupHorizontalHeader(ascent=1000, descent=0)
     builder.setupOS2(sCapHeight=1000, sTypoAscender=1000, usWinAscent=1000)
-    builder.setupNameTable({"familyName": "Bars", "styleName": "Regular"})
+    builder.setupNameTable({"familyName": family, "styleName": "Regular"})
     builder.setupPost()
     builder.save(str(path))
     return path
+
+
+def bars_font(path: Path) -> Path:
+    """'I' is a bar 2 x 10 cells at letter height 10 (advance 3): "II" is two such bars with
+    one empty column between them, 5 cells wide."""
+    return bar_font(path)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from paper_captions import CAPTIONS
 
 from afterimage_video.properties import (
     Scheme,
@@ -193,18 +194,7 @@ def test_f6_is_bias_ambiguous_and_trigger_scrambling() -> None:
 
 
 def test_classifications_match_the_figure_captions() -> None:
-    # Figures 4, 5, 6, 8, 9, 10: "Trigger ambiguity", "Bias ambiguity", "Partial ambiguity",
-    # "Bias-scrambling, trigger-scrambling", "Bias-scrambling, trigger-ambiguous",
-    # "Bias-ambiguous, trigger-scrambling".
-    expected = {
-        "f1": "trigger-ambiguous",
-        "f2": "bias-ambiguous",
-        "f3": "partially ambiguous",
-        "f4": "bias-scrambling, trigger-scrambling",
-        "f5": "bias-scrambling, trigger-ambiguous",
-        "f6": "bias-ambiguous, trigger-scrambling",
-    }
-    assert {name: classification(properties(rules)) for name, rules in F.items()} == expected
+    assert {name: classification(properties(rules)) for name, rules in F.items()} == CAPTIONS
 
 
 def test_only_f3_is_partially_ambiguous() -> None:

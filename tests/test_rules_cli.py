@@ -8,6 +8,7 @@ from typing import Any
 
 import pytest
 from errorlines import the_error_line
+from paper_captions import CAPTIONS
 
 from afterimage_video.cli import main
 
@@ -57,15 +58,6 @@ PAPER: dict[str, dict[str, Any]] = {
     "f6": {"bias_ambiguous": True, "trigger_scrambling": True,
            "trigger_mapping_scheme": [[1], [2], [1], [2]]},
 }  # fmt: skip
-
-CAPTIONS = {
-    "f1": "trigger-ambiguous",
-    "f2": "bias-ambiguous",
-    "f3": "partially ambiguous",
-    "f4": "bias-scrambling, trigger-scrambling",
-    "f5": "bias-scrambling, trigger-ambiguous",
-    "f6": "bias-ambiguous, trigger-scrambling",
-}
 
 
 @pytest.mark.parametrize("name", sorted(PAPER))

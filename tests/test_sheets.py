@@ -8,9 +8,8 @@ from typing import Any
 import numpy as np
 import pytest
 from errorlines import the_error_line
-from fontTools.fontBuilder import FontBuilder
-from fontTools.pens.ttGlyphPen import TTGlyphPen
 from PIL import Image
+from shapes_helpers import bar_font
 
 from afterimage_video.cli import main
 from afterimage_video.errors import InputError
@@ -29,27 +28,8 @@ RGB = np.ndarray[Any, np.dtype[np.uint8]]
 
 
 def box_font(path: Path) -> Path:
-    """A font whose only letter, 'I', is a box 4 x 10 cells at letter height 10 (advance 5).
-
-    Sheets need a target; this one depends on no installed font.
-    """
-    builder = FontBuilder(1000, isTTF=True)
-    builder.setupGlyphOrder([".notdef", "I"])
-    builder.setupCharacterMap({ord("I"): "I"})
-    pen = TTGlyphPen(None)
-    pen.moveTo((0, 0))
-    pen.lineTo((0, 1000))
-    pen.lineTo((400, 1000))
-    pen.lineTo((400, 0))
-    pen.closePath()
-    builder.setupGlyf({".notdef": TTGlyphPen(None).glyph(), "I": pen.glyph()})
-    builder.setupHorizontalMetrics({".notdef": (500, 0), "I": (500, 0)})
-    builder.setupHorizontalHeader(ascent=1000, descent=0)
-    builder.setupOS2(sCapHeight=1000, sTypoAscender=1000, usWinAscent=1000)
-    builder.setupNameTable({"familyName": "Box", "styleName": "Regular"})
-    builder.setupPost()
-    builder.save(str(path))
-    return path
+    """'I' is a box 4 x 10 cells at letter height 10 (advance 5): sheets need a target."""
+    return bar_font(path, width=400, advance=500, family="Box")
 
 
 def flat(width: int, height: int, grey: int) -> RGB:
