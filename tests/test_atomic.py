@@ -131,3 +131,31 @@ def test_roles_are_named_in_a_clash(tmp_path: Path, monkeypatch: pytest.MonkeyPa
     with pytest.raises(InputError, match=r"real.png \(sheet\) and .*link.png \(manifest\)"):
         check_distinct([("sheet", tmp_path / "real.png"), ("manifest", link)])
     check_distinct([("sheet", tmp_path / "a.png"), ("manifest", tmp_path / "a.json")])
+
+
+def test_a_file_where_the_output_folder_should_be_is_named(tmp_path: Path) -> None:
+    # Writing beside the target fails (the temporary file's folder is a file); the error
+    # must name that file, and removing the never-made temporary file must not hide it.
+    blocker = tmp_path / "rules.toml"
+    blocker.write_text("kept")
+    with pytest.raises(OutputError) as caught:
+        write_all({tmp_path / "a.json": write_text, blocker / "clip.mp4": write_text})
+    assert str(caught.value) == f"{blocker}: is a file, not a folder; it cannot hold an output"
+    assert blocker.read_text() == "kept"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rules.toml"]
+
+
+def test_a_temporary_file_that_cannot_be_removed_does_not_hide_the_error(
+    tmp_path: Path,
+) -> None:
+    target = tmp_path / "sub" / "clip.mp4"
+
+    def writer_removing_its_folder(path: Path) -> None:
+        # The folder vanishes and a file takes its place: unlinking the temporary file
+        # then fails with NotADirectoryError.
+        path.parent.rmdir()
+        path.parent.write_text("not a folder")
+        raise OutputError("the encoder gave up")
+
+    with pytest.raises(OutputError, match="the encoder gave up"):
+        write_all({target: writer_removing_its_folder})

@@ -60,3 +60,27 @@ def test_nothing_to_write_is_an_error(run_cli) -> None:
     status, _, err = run_cli("render", "--text", "hi")
     assert status == 2
     assert "give -o OUT and/or --stills DIR" in err
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["render", "--text", "hi", "-o", "{blocker}/clip.mp4"],
+        ["render", "--text", "hi", "--stills", "{blocker}"],
+        ["render", "--text", "hi", "--sheet", "{blocker}/sheet.png"],
+        ["rules", "diagram", "f6", "-o", "{blocker}/f6.png"],
+    ],
+)
+def test_a_file_in_place_of_the_output_folder_is_an_error_not_a_crash(
+    run_cli, tmp_path: Path, argv: list[str]
+) -> None:
+    blocker = tmp_path / "notes.txt"
+    blocker.write_text("kept")
+    status, _, err = run_cli(*(arg.format(blocker=blocker) for arg in argv))
+    assert status == 2
+    assert "Traceback" not in err
+    assert err.strip().splitlines()[-1] == (
+        f"afterimage-video: error: {blocker}: is a file, not a folder; it cannot hold an output"
+    )
+    assert blocker.read_text() == "kept"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
