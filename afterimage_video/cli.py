@@ -368,19 +368,34 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     # A terminated run unwinds like an interrupted one, so no temporary file stays behind.
     signal.signal(signal.SIGTERM, _terminate)
+    status = 0
     try:
         if args.command == "render":
             run_render(args)
         elif args.command == "presets":
-            return run_presets(args)
+            status = run_presets(args)
         else:
             run_rules(args)
+        sys.stdout.flush()  # here, so that a closed pipe is met inside the try
+    except BrokenPipeError:
+        return _reader_gone()
     except AfterimageError as error:
         parser.exit(2, f"{PROG}: error: {error}\n")
     except KeyboardInterrupt:  # Ctrl-C: the writers have cleaned up; no traceback
         print(f"{PROG}: interrupted", file=sys.stderr)
         return 130
-    return 0
+    return status
+
+
+def _reader_gone() -> int:
+    """The reader of stdout left (as `| head` does): stop quietly, as other tools do.
+
+    Stdout is pointed at the null device so that Python's own flush at exit does not
+    fail a second time on the closed pipe.
+    """
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    return 128 + signal.SIGPIPE
 
 
 def _terminate(signum: int, frame: object) -> NoReturn:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -84,3 +86,23 @@ def test_a_file_in_place_of_the_output_folder_is_an_error_not_a_crash(
     )
     assert blocker.read_text() == "kept"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
+
+
+@pytest.mark.parametrize("argv", [["rules", "show", "f6"], ["rules", "list"], ["presets", "list"]])
+def test_a_reader_that_leaves_early_ends_the_run_quietly(argv: list[str]) -> None:
+    # `afterimage-video rules show f6 | head -1`: the pipe's reader is gone before the
+    # output is written, which must not end in a traceback.
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        result = subprocess.run(
+            [sys.executable, "-m", "afterimage_video", *argv],
+            stdout=write_end,
+            stderr=subprocess.PIPE,
+            text=True,
+            check=False,
+        )
+    finally:
+        os.close(write_end)
+    assert result.stderr == ""
+    assert result.returncode == 128 + signal.SIGPIPE
