@@ -246,6 +246,17 @@ def load_rule_set_file(path: Path) -> RuleSet:
     if not isinstance(name, str) or not name:
         message = f"{path}: 'name' must be a non-empty string"
         raise RuleSetError(message)
+    if not name.isprintable():  # the name heads reports and error lines: one line of text
+        message = f"{path}: 'name' {_shown(name)} must be one line of printable text"
+        raise RuleSetError(message)
+    if name in BUILTIN_RULE_SETS:
+        # Reports, errors and manifests would call these pairs by a built-in's name.
+        given = f"'name' {name!r}" if "name" in document else f"the file's name {name!r}"
+        message = (
+            f"{path}: {given} is the name of a built-in rule set (the paper's);"
+            ' give this rule set a name of its own with name = "..."'
+        )
+        raise RuleSetError(message)
     if "pairs" not in document:
         message = f"{path}: missing key 'pairs' = [[bias, trigger, level], ...]"
         raise RuleSetError(message)

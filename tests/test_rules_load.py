@@ -59,6 +59,11 @@ def test_a_file_loads_with_its_name_or_the_file_stem(tmp_path: Path) -> None:
         ("name = 'x'", r"missing key 'pairs'"),
         ("pair = [[1, 0.5, 1]]", r"unknown key 'pair'"),
         ("pairs = [[1, 0.5, 1]", r"not a valid TOML file"),
+        (
+            'name = "f6"\npairs = [[1, 0.2, 1], [0, 0.2, 2]]',
+            r"'name' 'f6' is the name of a built-in",
+        ),
+        ('name = "a\\nb"\npairs = [[1, 0.2, 1], [0, 0.2, 2]]', r"must be one line of printable"),
     ],
 )
 def test_bad_files_are_refused_naming_file_pair_and_rule(
@@ -78,3 +83,14 @@ def test_unknown_name_lists_the_built_ins() -> None:
 def test_missing_file_is_named(tmp_path: Path) -> None:
     with pytest.raises(RuleSetError, match=r"nope.toml: rule set file not found"):
         resolve_rule_set(str(tmp_path / "nope.toml"))
+
+
+def test_a_file_named_like_a_built_in_needs_a_name_of_its_own(tmp_path: Path) -> None:
+    path = tmp_path / "f6.toml"
+    path.write_text("pairs = [[1, 0.2, 1], [0, 0.2, 2]]\n", encoding="utf-8")
+    with pytest.raises(
+        RuleSetError, match=r"f6.toml: the file's name 'f6' is the name of a built-in"
+    ):
+        load_rule_set_file(path)
+    path.write_text('name = "mine"\npairs = [[1, 0.2, 1], [0, 0.2, 2]]\n', encoding="utf-8")
+    assert load_rule_set_file(path).name == "mine"
