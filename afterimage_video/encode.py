@@ -5,6 +5,13 @@ paper's non-deterministic use of rule sets), from a generator seeded by the
 caller, so the same seed gives the same images. Multi-trigger sequences
 (Section 2.4.4) keep the bias of the first target and, per cell, choose a
 trigger that takes that fixed bias to the later target's level.
+
+On an ambiguous side the choice is made in two steps: first that side's
+intensity, evenly among all of them (each leads to every level), then a pair
+with it. A plain choice among pairs would favour an intensity with more pairs
+for one level than for another, and the shape would show in that image as a
+difference in how often each grey appears. Where every intensity has one pair
+per level (as in f1..f6) both ways are the same choice, drawn the same way.
 """
 
 from __future__ import annotations
@@ -16,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from .errors import RuleSetError, ShapeError
+from .properties import SIDES, Side, ambiguous
 from .rules import Pair, RuleSet
 
 Grid = np.ndarray[Any, np.dtype[np.int64]]
@@ -79,14 +87,60 @@ def _choose(
     trigger[cells] = np.array([pair.trigger for pair in options])[picks]
 
 
+def ambiguous_side(rules: RuleSet) -> Side | None:
+    """The side whose image must not depend on the target: bias or trigger, if either is ambiguous.
+
+    No rule set fitting the naive model is ambiguous on both sides (Section
+    2.4.1); one that does not fit it and is, is treated as bias-ambiguous.
+    """
+    for side in SIDES:
+        if ambiguous(rules, side).holds:
+            return side
+    return None
+
+
+def _groups(options: Sequence[Pair], side: Side | None) -> list[list[Pair]]:
+    """The pairs by the ambiguous side's intensity, in the order they are listed; else one each."""
+    if side is None:
+        return [[pair] for pair in options]
+    groups: dict[float, list[Pair]] = {}
+    for pair in options:
+        groups.setdefault(pair.bias if side == "bias" else pair.trigger, []).append(pair)
+    return list(groups.values())
+
+
+def _choose_level(
+    cells: np.ndarray[Any, np.dtype[np.bool_]],
+    options: Sequence[Pair],
+    side: Side | None,
+    rng: np.random.Generator,
+    bias: Intensities,
+    trigger: Intensities,
+) -> None:
+    """A pair for each cell of one level: an intensity of the ambiguous side first, evenly."""
+    groups = _groups(options, side)
+    if all(len(group) == 1 for group in groups):
+        _choose(cells, [group[0] for group in groups], rng, bias, trigger)
+        return
+    count = int(cells.sum())
+    if count == 0:
+        return
+    picks = rng.integers(0, len(groups), size=count)
+    chosen = np.zeros(cells.shape, dtype=np.int64)
+    chosen[cells] = picks
+    for index, group in enumerate(groups):
+        _choose(cells & (chosen == index), group, rng, bias, trigger)
+
+
 def encode_first(
     target: Grid, rules: RuleSet, rng: np.random.Generator
 ) -> tuple[Intensities, Intensities]:
     """Bias and trigger grids for one target: a random pair among those producing each level."""
     bias = np.zeros(target.shape, dtype=np.float64)
     trigger = np.zeros(target.shape, dtype=np.float64)
+    side = ambiguous_side(rules)
     for rank in range(1, rules.levels + 1):
-        _choose(target == rank, rules.pairs_for_rank(rank), rng, bias, trigger)
+        _choose_level(target == rank, rules.pairs_for_rank(rank), side, rng, bias, trigger)
     return bias, trigger
 
 
