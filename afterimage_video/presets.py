@@ -282,6 +282,9 @@ def _rules(value: Any, path: Path) -> tuple[RuleSet | None, Path | None]:
     if value in BUILTIN_RULE_SETS:
         return BUILTIN_RULE_SETS[value], None
     file = path.parent / value
+    if not file.exists():  # say which preset key named it, and what else it could have been
+        what = f"{value!r} is neither f1..f6 nor a rule-set file: {file} not found"
+        raise _fail(path, "rules", what)
     return load_rule_set_file(file), file
 
 

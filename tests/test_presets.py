@@ -71,6 +71,20 @@ def test_a_rule_set_file_is_found_beside_the_preset(folder: Path, block_font: Pa
     assert preset.rules_file == folder / "rules" / "mine.toml"
 
 
+@pytest.mark.parametrize("value", ["f9", "rules/missing.toml"])
+def test_a_rule_set_the_preset_names_but_nobody_has_is_refused_naming_the_key(
+    folder: Path, block_font: Path, value: str
+) -> None:
+    text = small_preset(block_font).replace('rules = "f3"', f'rules = "{value}"')
+    path = write_preset(folder, "mine", text)
+    with pytest.raises(InputError) as caught:
+        load_preset(path)
+    assert str(caught.value) == (
+        f"{path}: key 'rules': {value!r} is neither f1..f6 nor a rule-set file:"
+        f" {folder / value} not found"
+    )
+
+
 def test_command_line_values_override_the_preset_and_only_those() -> None:
     base = SequenceOptions(seed=5, fps=10, square=10)
     merged = overlay(base, SequenceOptions(fps=60))
