@@ -8,6 +8,7 @@ way the paper names them; intensities are display intensities in [0, 1].
 from __future__ import annotations
 
 import itertools
+import json
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -129,9 +130,23 @@ def rule_set_from_triples(name: str, triples: Sequence[Any], where: str) -> Rule
 
 
 def _shown(value: Any) -> str:
-    """A value from a file as it appears in a message, cut short if it is long."""
-    text = repr(value)
+    """A value from a file as TOML writes it (true, "x"), cut short if it is long."""
+    text = _as_toml(value)
     return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _as_toml(value: Any) -> str:
+    # The user wrote TOML: Python's True and 'x' would not be what they see in the file.
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return json.dumps(value, ensure_ascii=False)
+    if isinstance(value, list):
+        return "[" + ", ".join(_as_toml(item) for item in value) + "]"
+    if isinstance(value, dict):
+        items = ", ".join(f"{_as_toml(key)} = {_as_toml(item)}" for key, item in value.items())
+        return "{" + items + "}"
+    return repr(value)
 
 
 def _checked_pair(raw: Any, where: str, index: int) -> Pair:

@@ -211,7 +211,7 @@ BAD_FILES = [
     ("pairs = [[1, 0.25, 1], [0, 0.3, 1]]\n", ["every pair gives a1", "at least 2"]),
     ("pairs = [[1, 0.25, 1], [0, 0.25]]\n", ["pair 2", "[bias, trigger, level]"]),
     ("pairs = [[1, 0.25, 1], [0, 0.25, 1.5]]\n", ["pair 2", "level 1.5", "whole number"]),
-    ('pairs = [[1, 0.25, 1], [0, "dark", 2]]\n', ["pair 2", "trigger 'dark' is not a number"]),
+    ('pairs = [[1, 0.25, 1], [0, "dark", 2]]\n', ["pair 2", 'trigger "dark" is not a number']),
     (
         "pairs = [[1, 0.25, 1], [0, 0.251, 2]]\n",
         ["0.25 and 0.251 both display as grey 64", "pair 1 (1, 0.25) -> a1", "pair 2 (0, 0.251)"],
