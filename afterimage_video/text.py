@@ -11,6 +11,7 @@ would fit: the letter height is in cells, so a smaller square makes room.
 
 from __future__ import annotations
 
+import io
 import math
 from dataclasses import dataclass
 from functools import lru_cache
@@ -28,10 +29,13 @@ from .errors import FitError, FontError
 from .fit import NO_OFFSET, Offset, box_origin
 from .grid import Geometry
 from .limits import letter_height_problem
+from .sourcefile import read_limited
 
 SUPERSAMPLING = 8
 DEFAULT_LETTER_HEIGHT = 10.0
 GRID_FONT_FILE = "AfterimageGrid.ttf"
+# Far more than any font needs (large CJK fonts are 20-60 MiB), little enough to hold in memory.
+MAX_FONT_BYTES = 128 * 1024 * 1024
 
 
 @dataclass(frozen=True)
@@ -109,11 +113,11 @@ def grid_font_path() -> Path:
 
 @lru_cache(maxsize=8)
 def load_font(path: Path) -> TTFont:
+    # fontTools reads the whole file into memory: read it here, bounded, so that a huge
+    # file (or /dev/zero) is refused instead of exhausting memory.
+    data = read_limited(path, MAX_FONT_BYTES, "font", FontError)
     try:
-        return TTFont(str(path))
-    except FileNotFoundError:
-        message = f"{path}: font file not found"
-        raise FontError(message) from None
+        return TTFont(io.BytesIO(data))
     except (OSError, TTLibError, AssertionError, ValueError) as error:
         message = f"{path}: not a readable TTF/OTF font ({error})"
         raise FontError(message) from None

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from fontTools.ttLib import TTFont
 
+from afterimage_video import text
 from afterimage_video.errors import FitError, FontError
 from afterimage_video.fontbuild import parse_glyph_source
 from afterimage_video.grid import Geometry
@@ -146,3 +147,18 @@ def test_f3_words_default_to_a3_on_an_a2_background_of_random_greys() -> None:
     assert 0.4 < (rendered.bias[background] == 1).mean() < 0.6
     assert 0.4 < (rendered.triggers[0][background] == 0.63).mean() < 0.6
     assert np.all(rendered.bias[~background] == 0)  # a3 = f3(0, 0.63): the risk the paper names
+
+
+def test_a_font_file_is_read_within_a_limit(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # fontTools would read all of /dev/zero into memory; the file is refused instead.
+    monkeypatch.setattr(text, "MAX_FONT_BYTES", 1000)
+    with pytest.raises(FontError, match=r"^/dev/zero: larger than 1,000 bytes, the limit for font"):
+        text.load_font(Path("/dev/zero"))
+    with pytest.raises(FontError, match=r": is a folder; give the font file itself$"):
+        text.load_font(tmp_path)
+    # A real font within the limit still loads.
+    monkeypatch.setattr(text, "MAX_FONT_BYTES", grid_font_path().stat().st_size)
+    text.load_font.cache_clear()
+    assert "glyf" in text.load_font(grid_font_path())
