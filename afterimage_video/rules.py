@@ -283,7 +283,8 @@ def resolve_rule_set(name_or_path: str) -> RuleSet:
     if name_or_path in BUILTIN_RULE_SETS:
         return BUILTIN_RULE_SETS[name_or_path]
     path = Path(name_or_path)
-    if path.suffix.lower() == ".toml" or path.exists():
+    # An empty name would be Path("."), the current folder: it is no name at all.
+    if name_or_path and (path.suffix.lower() == ".toml" or path.exists()):
         return load_rule_set_file(path)
     known = ", ".join(BUILTIN_RULE_SETS)
     message = f"unknown rule set {name_or_path!r}: use one of {known} or a .toml file"

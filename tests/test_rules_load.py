@@ -80,6 +80,9 @@ def test_bad_files_are_refused_naming_file_pair_and_rule(
 def test_unknown_name_lists_the_built_ins() -> None:
     with pytest.raises(RuleSetError, match="f1, f2, f3, f4, f5, f6"):
         resolve_rule_set("f7")
+    # An empty name is no name, not the current folder.
+    with pytest.raises(RuleSetError, match=r"^unknown rule set '': use one of f1, f2"):
+        resolve_rule_set("")
 
 
 def test_missing_file_is_named(tmp_path: Path) -> None:
