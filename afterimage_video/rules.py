@@ -8,6 +8,7 @@ way the paper names them; intensities are display intensities in [0, 1].
 from __future__ import annotations
 
 import itertools
+import json
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -129,9 +130,23 @@ def rule_set_from_triples(name: str, triples: Sequence[Any], where: str) -> Rule
 
 
 def _shown(value: Any) -> str:
-    """A value from a file as it appears in a message, cut short if it is long."""
-    text = repr(value)
+    """A value from a file as TOML writes it (true, "x"), cut short if it is long."""
+    text = _as_toml(value)
     return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _as_toml(value: Any) -> str:
+    # The user wrote TOML: Python's True and 'x' would not be what they see in the file.
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return json.dumps(value, ensure_ascii=False)
+    if isinstance(value, list):
+        return "[" + ", ".join(_as_toml(item) for item in value) + "]"
+    if isinstance(value, dict):
+        items = ", ".join(f"{_as_toml(key)} = {_as_toml(item)}" for key, item in value.items())
+        return "{" + items + "}"
+    return repr(value)
 
 
 def _checked_pair(raw: Any, where: str, index: int) -> Pair:
@@ -246,6 +261,17 @@ def load_rule_set_file(path: Path) -> RuleSet:
     if not isinstance(name, str) or not name:
         message = f"{path}: 'name' must be a non-empty string"
         raise RuleSetError(message)
+    if not name.isprintable():  # the name heads reports and error lines: one line of text
+        message = f"{path}: 'name' {_shown(name)} must be one line of printable text"
+        raise RuleSetError(message)
+    if name in BUILTIN_RULE_SETS:
+        # Reports, errors and manifests would call these pairs by a built-in's name.
+        given = f"'name' {name!r}" if "name" in document else f"the file's name {name!r}"
+        message = (
+            f"{path}: {given} is the name of a built-in rule set (the paper's);"
+            ' give this rule set a name of its own with name = "..."'
+        )
+        raise RuleSetError(message)
     if "pairs" not in document:
         message = f"{path}: missing key 'pairs' = [[bias, trigger, level], ...]"
         raise RuleSetError(message)
@@ -257,7 +283,8 @@ def resolve_rule_set(name_or_path: str) -> RuleSet:
     if name_or_path in BUILTIN_RULE_SETS:
         return BUILTIN_RULE_SETS[name_or_path]
     path = Path(name_or_path)
-    if path.suffix.lower() == ".toml" or path.exists():
+    # An empty name would be Path("."), the current folder: it is no name at all.
+    if name_or_path and (path.suffix.lower() == ".toml" or path.exists()):
         return load_rule_set_file(path)
     known = ", ".join(BUILTIN_RULE_SETS)
     message = f"unknown rule set {name_or_path!r}: use one of {known} or a .toml file"

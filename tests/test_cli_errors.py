@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -68,3 +70,47 @@ def test_an_option_error_is_one_line_and_a_pointer_to_the_help(run_cli) -> None:
         "afterimage-video: error: argument --crf: crf 'abc' is not a number",
         "(see: afterimage-video render --help)",
     ]
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["render", "--text", "hi", "-o", "{blocker}/clip.mp4"],
+        ["render", "--text", "hi", "--stills", "{blocker}"],
+        ["render", "--text", "hi", "--sheet", "{blocker}/sheet.png"],
+        ["rules", "diagram", "f6", "-o", "{blocker}/f6.png"],
+    ],
+)
+def test_a_file_in_place_of_the_output_folder_is_an_error_not_a_crash(
+    run_cli, tmp_path: Path, argv: list[str]
+) -> None:
+    blocker = tmp_path / "notes.txt"
+    blocker.write_text("kept")
+    status, _, err = run_cli(*(arg.format(blocker=blocker) for arg in argv))
+    assert status == 2
+    assert "Traceback" not in err
+    assert the_error_line(err) == (
+        f"afterimage-video: error: {blocker}: is a file, not a folder; it cannot hold an output"
+    )
+    assert blocker.read_text() == "kept"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
+
+
+@pytest.mark.parametrize("argv", [["rules", "show", "f6"], ["rules", "list"], ["presets", "list"]])
+def test_a_reader_that_leaves_early_ends_the_run_quietly(argv: list[str]) -> None:
+    # `afterimage-video rules show f6 | head -1`: the pipe's reader is gone before the
+    # output is written, which must not end in a traceback.
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        result = subprocess.run(
+            [sys.executable, "-m", "afterimage_video", *argv],
+            stdout=write_end,
+            stderr=subprocess.PIPE,
+            text=True,
+            check=False,
+        )
+    finally:
+        os.close(write_end)
+    assert result.stderr == ""
+    assert result.returncode == 128 + signal.SIGPIPE

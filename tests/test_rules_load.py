@@ -52,13 +52,20 @@ def test_a_file_loads_with_its_name_or_the_file_stem(tmp_path: Path) -> None:
         ("pairs = [[1, 0.25, 1], [1, 0.25, 2]]", r"give one \(bias, trigger\) two levels"),
         ("pairs = [[1, 0.25, 1]]", r"at least 2 afterimage levels"),
         ("pairs = [[1, 0.25]]", r"pair 1 is \[1, 0.25\]; write it as \[bias, trigger, level\]"),
-        ('pairs = [[1, "x", 1], [0, 1, 2]]', r"trigger 'x' is not a number"),
+        ('pairs = [[1, "x", 1], [0, 1, 2]]', r'pair 1 \[1, "x", 1\]: trigger "x" is not a number'),
+        ("pairs = [[1, 0.5, true], [0, 1, 2]]", r"level true must be a whole number"),
+        ("pairs = [{b = 1}, [0, 1, 2]]", r"pair 1 is \{\"b\" = 1\}; write it as"),
         ("pairs = [[1, 0.5, 0], [0, 1, 2]]", r"level 0 must be a whole number >= 1"),
         ("pairs = [[1, 0.5, 1], [0, 0.501, 2]]", r"0.5 and 0.501 both display as grey 128"),
         ("pairs = []", r"'pairs' must be a non-empty list"),
         ("name = 'x'", r"missing key 'pairs'"),
         ("pair = [[1, 0.5, 1]]", r"unknown key 'pair'"),
         ("pairs = [[1, 0.5, 1]", r"not a valid TOML file"),
+        (
+            'name = "f6"\npairs = [[1, 0.2, 1], [0, 0.2, 2]]',
+            r"'name' 'f6' is the name of a built-in",
+        ),
+        ('name = "a\\nb"\npairs = [[1, 0.2, 1], [0, 0.2, 2]]', r"must be one line of printable"),
     ],
 )
 def test_bad_files_are_refused_naming_file_pair_and_rule(
@@ -73,8 +80,22 @@ def test_bad_files_are_refused_naming_file_pair_and_rule(
 def test_unknown_name_lists_the_built_ins() -> None:
     with pytest.raises(RuleSetError, match="f1, f2, f3, f4, f5, f6"):
         resolve_rule_set("f7")
+    # An empty name is no name, not the current folder.
+    with pytest.raises(RuleSetError, match=r"^unknown rule set '': use one of f1, f2"):
+        resolve_rule_set("")
 
 
 def test_missing_file_is_named(tmp_path: Path) -> None:
     with pytest.raises(RuleSetError, match=r"nope.toml: rule set file not found"):
         resolve_rule_set(str(tmp_path / "nope.toml"))
+
+
+def test_a_file_named_like_a_built_in_needs_a_name_of_its_own(tmp_path: Path) -> None:
+    path = tmp_path / "f6.toml"
+    path.write_text("pairs = [[1, 0.2, 1], [0, 0.2, 2]]\n", encoding="utf-8")
+    with pytest.raises(
+        RuleSetError, match=r"f6.toml: the file's name 'f6' is the name of a built-in"
+    ):
+        load_rule_set_file(path)
+    path.write_text('name = "mine"\npairs = [[1, 0.2, 1], [0, 0.2, 2]]\n', encoding="utf-8")
+    assert load_rule_set_file(path).name == "mine"
