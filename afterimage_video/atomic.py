@@ -59,6 +59,9 @@ def _make_folders(directory: Path) -> list[Path]:
         _remove_empty(made)
         message = f"{directory}: cannot create output folder: {error.strerror}"
         raise OutputError(message) from None
+    if not directory.is_dir():  # a file where the folder should be: nothing can go inside
+        message = f"{directory}: is a file, not a folder; give an output folder"
+        raise OutputError(message)
     if not os.access(directory, os.W_OK):
         _remove_empty(made)
         message = f"{directory}: output folder is not writable"
@@ -119,7 +122,9 @@ def write_all(outputs: Mapping[Path, Writer]) -> None:
         complete = True
     finally:
         for temporary, _ in written:
-            with contextlib.suppress(FileNotFoundError):
+            # Never written, already renamed, or beyond reach: cleaning up must not
+            # hide the error that ended the run.
+            with contextlib.suppress(OSError):
                 temporary.unlink()
         if not complete:
             _remove_empty(made)

@@ -131,3 +131,15 @@ def test_roles_are_named_in_a_clash(tmp_path: Path, monkeypatch: pytest.MonkeyPa
     with pytest.raises(InputError, match=r"real.png \(sheet\) and .*link.png \(manifest\)"):
         check_distinct([("sheet", tmp_path / "real.png"), ("manifest", link)])
     check_distinct([("sheet", tmp_path / "a.png"), ("manifest", tmp_path / "a.json")])
+
+
+def test_an_output_inside_a_file_is_an_output_error(tmp_path: Path) -> None:
+    blocker = tmp_path / "notes.txt"
+    blocker.write_text("a file, not a folder")
+    for target in (blocker / "clip.mp4", blocker / "sub" / "clip.mp4"):
+        with pytest.raises(OutputError) as caught:
+            write_all({target: write_text})
+        assert str(caught.value).startswith(f"{blocker}")
+        assert "Not a directory" in str(caught.value) or "not a folder" in str(caught.value)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
+    assert blocker.read_text() == "a file, not a folder"

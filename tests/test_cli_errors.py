@@ -60,3 +60,16 @@ def test_nothing_to_write_is_an_error(run_cli) -> None:
     status, _, err = run_cli("render", "--text", "hi")
     assert status == 2
     assert "give -o OUT and/or --stills DIR" in err
+
+
+@pytest.mark.parametrize("option", ["-o", "--stills", "--sheet"])
+def test_an_output_under_a_file_is_one_error_line(run_cli, tmp_path: Path, option: str) -> None:
+    blocker = tmp_path / "taken"
+    blocker.write_text("a file")
+    name = {"-o": "clip.mp4", "--stills": "", "--sheet": "sheet.png"}[option]
+    status, _, err = run_cli("render", "--text", "hi", option, blocker / name if name else blocker)
+    assert status == 2
+    assert err.strip().splitlines() == [
+        f"afterimage-video: error: {blocker}: is a file, not a folder; give an output folder"
+    ]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["taken"]
