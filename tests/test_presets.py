@@ -205,17 +205,26 @@ def test_the_packaged_presets_cover_the_papers_sequences_and_the_experiment() ->
         assert f"experiment-{word}-{rules}-normal" in names
 
 
-def test_the_experiment_presets_are_the_papers_stimuli_and_their_controls() -> None:
+def test_the_experiment_presets_are_the_papers_stimuli_and_their_controls(
+    tmp_path: Path,
+) -> None:
+    # Section 3.2: in the sequences the bias is shown for 20 s, then the trigger for 5 s;
+    # under normal viewing the images are shown separately, each for 20 s, trigger first.
     for path in packaged_presets_dir().glob("experiment-*.toml"):
         document = tomllib.loads(path.read_text())
         word, rules = path.stem.split("-")[1:3]
         assert document["targets"] == [{"text": word}]
         assert document["rules"] == rules
-        assert (document["bias_seconds"], document["trigger_seconds"]) == (20, 5)
-        assert document.get("order", "afterimage") == (
-            "normal" if path.stem.endswith("-normal") else "afterimage"
-        )
-        load_preset(path)  # text targets: loads without any other engineer's shapes
+        out = tmp_path / f"{path.stem}.json"
+        assert main(["render", str(path), "-o", str(out)]) == 0
+        manifest = json.loads(out.read_text())
+        shown = [(s["image"], s["frame_count"] / manifest["fps"]) for s in manifest["segments"]]
+        if path.stem.endswith("-normal"):
+            assert manifest["order"] == "normal"
+            assert shown == [("trigger-1", 20), ("bias", 20)]
+        else:
+            assert manifest["order"] == "afterimage"
+            assert shown == [("bias", 20), ("trigger-1", 5)]
 
 
 def test_video_example_1_is_the_chequered_rule_set_at_the_papers_sizes() -> None:
