@@ -282,6 +282,13 @@ def _rules(value: Any, path: Path) -> tuple[RuleSet | None, Path | None]:
     if value in BUILTIN_RULE_SETS:
         return BUILTIN_RULE_SETS[value], None
     file = path.parent / value
+    if not file.is_file():  # a mistyped name or a missing file: say which key asked for it
+        known = ", ".join(BUILTIN_RULE_SETS)
+        raise _fail(
+            path,
+            "rules",
+            f"{value!r} is neither one of {known} nor a rule-set file ({file}: not found)",
+        )
     return load_rule_set_file(file), file
 
 

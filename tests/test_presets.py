@@ -86,6 +86,11 @@ def test_command_line_values_override_the_preset_and_only_those() -> None:
         ('order = "backwards"', "'order'"),
         ('size = "big"', "'size'"),
         ('format = "avi"', "'format'"),
+        (
+            'rules = "f9"',
+            "'rules': 'f9' is neither one of f1, f2, f3, f4, f5, f6 nor a rule-set file",
+        ),
+        ('rules = "rules/missing.toml"', "'rules': 'rules/missing.toml' is neither"),
     ],
 )
 def test_bad_preset_values_are_refused_naming_file_and_key(
