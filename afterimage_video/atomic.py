@@ -5,12 +5,15 @@ it only when all outputs of the run are complete, so a failed or interrupted
 run leaves no partial file and never clobbers an earlier good output. Folders
 made for the outputs are removed again if the run fails (those it made, and
 only while empty), and every error names the output the user asked for, never
-the temporary file.
+the temporary file. A run killed outright (SIGKILL) cannot clean up: its
+temporary file stays, hidden and named with its process id, and the next write
+of the same target removes it.
 """
 
 from __future__ import annotations
 
 import contextlib
+import glob
 import os
 from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
@@ -23,6 +26,34 @@ Writer = Callable[[Path], None]
 def temporary_path(target: Path) -> Path:
     """A hidden name beside the target that keeps its suffix (writers pick formats by it)."""
     return target.with_name(f".{target.stem}.partial-{os.getpid()}{target.suffix}")
+
+
+def _is_running(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # exists, but another user's
+        return True
+    return True
+
+
+def remove_stale_temporaries(target: Path) -> None:
+    """Remove the temporary files of runs that were killed outright (SIGKILL, power loss).
+
+    Such a run had no chance to clean up; its temporary file carries its
+    process id, so one whose process is gone is known to be abandoned.
+    """
+    prefix, suffix = f".{target.stem}.partial-", target.suffix
+    try:
+        found = list(target.parent.glob(f"{glob.escape(prefix)}*{glob.escape(suffix)}"))
+    except OSError:
+        return
+    for path in found:
+        pid = path.name[len(prefix) : len(path.name) - len(suffix)]
+        if pid.isdigit() and int(pid) != os.getpid() and not _is_running(int(pid)):
+            with contextlib.suppress(OSError):
+                path.unlink()
 
 
 def check_distinct(named: Iterable[tuple[str, Path]]) -> None:
@@ -111,6 +142,7 @@ def write_all(outputs: Mapping[Path, Writer]) -> None:
                 raise OutputError(message)
             made += _make_folders(target.parent)
         for target, write in outputs.items():
+            remove_stale_temporaries(target)
             temporary = temporary_path(target)
             written.append((temporary, target))
             _write_one(write, temporary, target)

@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import errno
 import os
+import re
+import signal
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -143,3 +147,31 @@ def test_an_output_inside_a_file_is_an_output_error(tmp_path: Path) -> None:
         assert "Not a directory" in str(caught.value) or "not a folder" in str(caught.value)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
     assert blocker.read_text() == "a file, not a folder"
+
+
+KILLED_MID_WRITE = """
+import os, signal, sys
+from pathlib import Path
+from afterimage_video.atomic import write_all
+
+def half_then_killed(path: Path) -> None:
+    path.write_text("half")
+    os.kill(os.getpid(), signal.SIGKILL)
+
+write_all({Path(sys.argv[1]): half_then_killed})
+"""
+
+
+def test_a_temporary_file_left_by_a_killed_run_is_removed_by_the_next(tmp_path: Path) -> None:
+    target = tmp_path / "clip.mp4"
+    target.write_text("earlier good output")
+    killed = subprocess.run([sys.executable, "-c", KILLED_MID_WRITE, str(target)], check=False)
+    assert killed.returncode == -signal.SIGKILL
+    stale, kept = sorted(p.name for p in tmp_path.iterdir())
+    assert re.fullmatch(r"\.clip\.partial-[0-9]+\.mp4", stale) and kept == "clip.mp4"
+    assert target.read_text() == "earlier good output"
+    running = tmp_path / f".clip.partial-{os.getppid()}.mp4"  # a live run's: not ours to touch
+    running.write_text("still being written")
+    write_all({target: write_text})
+    assert target.read_text() == "done"
+    assert sorted(p.name for p in tmp_path.iterdir()) == [running.name, "clip.mp4"]
