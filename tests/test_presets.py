@@ -71,17 +71,18 @@ def test_a_rule_set_file_is_found_beside_the_preset(folder: Path, block_font: Pa
     assert preset.rules_file == folder / "rules" / "mine.toml"
 
 
-@pytest.mark.parametrize("value", ["f9", "rules/missing.toml"])
+@pytest.mark.parametrize("value", ["f9", "rules/missing.toml", "", "rules"])
 def test_a_rule_set_the_preset_names_but_nobody_has_is_refused_naming_the_key(
     folder: Path, block_font: Path, value: str
 ) -> None:
+    (folder / "rules").mkdir()  # a folder of that name is no rule-set file either
     text = small_preset(block_font).replace('rules = "f3"', f'rules = "{value}"')
     path = write_preset(folder, "mine", text)
     with pytest.raises(InputError) as caught:
         load_preset(path)
     assert str(caught.value) == (
-        f"{path}: key 'rules': {value!r} is neither f1..f6 nor a rule-set file:"
-        f" {folder / value} not found"
+        f"{path}: key 'rules': {value!r} is neither one of f1, f2, f3, f4, f5, f6 nor a"
+        f" rule-set file ({folder / value}: not found)"
     )
 
 
@@ -100,6 +101,11 @@ def test_command_line_values_override_the_preset_and_only_those() -> None:
         ('order = "backwards"', "'order'"),
         ('size = "big"', "'size'"),
         ('format = "avi"', "'format'"),
+        (
+            'rules = "f9"',
+            "'rules': 'f9' is neither one of f1, f2, f3, f4, f5, f6 nor a rule-set file",
+        ),
+        ('rules = "rules/missing.toml"', "'rules': 'rules/missing.toml' is neither"),
     ],
 )
 def test_bad_preset_values_are_refused_naming_file_and_key(
@@ -219,17 +225,26 @@ def test_the_packaged_presets_cover_the_papers_sequences_and_the_experiment() ->
         assert f"experiment-{word}-{rules}-normal" in names
 
 
-def test_the_experiment_presets_are_the_papers_stimuli_and_their_controls() -> None:
+def test_the_experiment_presets_are_the_papers_stimuli_and_their_controls(
+    tmp_path: Path,
+) -> None:
+    # Section 3.2: in the sequences the bias is shown for 20 s, then the trigger for 5 s;
+    # under normal viewing the images are shown separately, each for 20 s, trigger first.
     for path in packaged_presets_dir().glob("experiment-*.toml"):
         document = tomllib.loads(path.read_text())
         word, rules = path.stem.split("-")[1:3]
         assert document["targets"] == [{"text": word}]
         assert document["rules"] == rules
-        assert (document["bias_seconds"], document["trigger_seconds"]) == (20, 5)
-        assert document.get("order", "afterimage") == (
-            "normal" if path.stem.endswith("-normal") else "afterimage"
-        )
-        load_preset(path)  # text targets: loads without any other engineer's shapes
+        out = tmp_path / f"{path.stem}.json"
+        assert main(["render", str(path), "-o", str(out)]) == 0
+        manifest = json.loads(out.read_text())
+        shown = [(s["image"], s["frame_count"] / manifest["fps"]) for s in manifest["segments"]]
+        if path.stem.endswith("-normal"):
+            assert manifest["order"] == "normal"
+            assert shown == [("trigger-1", 20), ("bias", 20)]
+        else:
+            assert manifest["order"] == "afterimage"
+            assert shown == [("bias", 20), ("trigger-1", 5)]
 
 
 def test_video_example_1_is_the_chequered_rule_set_at_the_papers_sizes() -> None:
