@@ -17,7 +17,7 @@ from typing import Any, NoReturn
 
 from . import limits
 from .atomic import write_all
-from .errors import AfterimageError, InputError
+from .errors import AfterimageError, InputError, RuleSetError
 from .export import FORMATS, export
 from .grid import parse_size, size_problem
 from .manifest import package_version, to_json
@@ -37,7 +37,7 @@ from .presets import (
     render_settings,
     video_request,
 )
-from .rules import BUILTIN_RULE_SETS, resolve_rule_set
+from .rules import BUILTIN_RULE_SETS, RuleSet, resolve_rule_set
 from .rules_report import list_text, report_document, report_text
 from .target_options import add_target_options, number_argument, sequence_targets
 from .timeline import ORDERS, parse_seconds, parse_seconds_list
@@ -270,10 +270,19 @@ def _size(text: str) -> tuple[int, int]:
     return width, height
 
 
+def _rules(text: str) -> RuleSet:
+    """The rule set --rules names; its errors say that they are about --rules."""
+    try:
+        return resolve_rule_set(text)
+    except RuleSetError as error:
+        message = f"--rules: {error}"
+        raise RuleSetError(message) from None
+
+
 def options_from_args(args: argparse.Namespace) -> SequenceOptions:
     """The options given on the command line but the targets; None where one was not given."""
     return SequenceOptions(
-        rules=None if args.rules is None else resolve_rule_set(args.rules),
+        rules=None if args.rules is None else _rules(args.rules),
         seed=args.seed,
         size=None if args.size is None else _size(args.size),
         square=args.square,

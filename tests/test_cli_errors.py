@@ -114,3 +114,9 @@ def test_a_reader_that_leaves_early_ends_the_run_quietly(argv: list[str]) -> Non
         os.close(write_end)
     assert result.stderr == ""
     assert result.returncode == 128 + signal.SIGPIPE
+
+
+def test_an_unknown_rule_set_names_the_option(run_cli) -> None:
+    status, _, err = run_cli("render", "--text", "hi", "--rules", "f9", "-o", "x.json")
+    assert status == 2
+    assert the_error_line(err).startswith("afterimage-video: error: --rules: unknown rule set 'f9'")
