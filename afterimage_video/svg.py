@@ -339,6 +339,19 @@ def parse_xml(data: bytes, name: str) -> _Node:
         return 0
 
     parser.ExternalEntityRefHandler = external
+
+    def instruction(target: str, data: str) -> None:
+        # A style sheet linked from outside the drawing (never fetched) would restyle it, as a
+        # <style> element would: refused alike rather than drawn in the wrong colours.
+        if target == "xml-stylesheet":
+            message = (
+                f"{name} line {parser.CurrentLineNumber}: <?xml-stylesheet?>: CSS style sheets"
+                ' are not supported; use presentation attributes (fill=...) or style="..."'
+                " on the elements"
+            )
+            raise ShapeError(message)
+
+    parser.ProcessingInstructionHandler = instruction
     try:
         parser.Parse(data, True)
     except expat.ExpatError as error:

@@ -71,6 +71,17 @@ def test_the_usual_public_svg_doctype_is_accepted() -> None:
     assert [paint.lightness for paint in _parse(text).paints] == [1.0]
 
 
+def test_a_linked_style_sheet_is_refused_like_a_style_element() -> None:
+    text = f'<?xml version="1.0"?>\n<?xml-stylesheet href="s.css"?>\n{SVG_OPEN}<rect/></svg>'
+    with pytest.raises(ShapeError, match=r"t.svg line 2: <\?xml-stylesheet\?>: CSS style sheets"):
+        _parse(text)
+
+
+def test_other_processing_instructions_are_ignored() -> None:
+    body = '<?editor-hint x?><rect width="4" height="4" fill="white"/>'
+    assert len(_parse(f"{SVG_OPEN}{body}</svg>").paints) == 1
+
+
 def test_undefined_entity_is_an_error_with_its_place() -> None:
     with pytest.raises(
         ShapeError, match=r"t.svg line 2, column \d+: not well-formed XML: undefined"
