@@ -725,7 +725,14 @@ def _path(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
     pen = RecordingPen()
     try:
         parse_path(data, pen)
-    except (ValueError, IndexError, ZeroDivisionError, OverflowError, TypeError) as error:
+    except (ZeroDivisionError, OverflowError):
+        # Only arcs compute: their radii squared underflow to 0 or overflow to infinity.
+        message = (
+            f"{where}: an arc (A or a) has radii too small or too large to draw; give radii"
+            " nearer the size of the drawing"
+        )
+        raise ShapeError(message) from None
+    except (ValueError, IndexError, TypeError) as error:
         message = f"{where}: bad path data: {_short(str(error))}"
         raise ShapeError(message) from None
     # svgLib's points are pairs of floats already.
