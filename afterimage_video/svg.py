@@ -33,6 +33,7 @@ drawing's size.
 from __future__ import annotations
 
 import codecs
+import itertools
 import math
 import re
 from collections.abc import Sequence
@@ -374,6 +375,12 @@ def _short(text: str) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
+def _more_numbers_than(text: str, limit: int) -> bool:
+    """Whether `text` holds more than `limit` numbers, counted without keeping them (a 4 MiB
+    attribute can hold two million)."""
+    return sum(1 for _ in itertools.islice(NUMBER_RE.finditer(text), limit + 1)) > limit
+
+
 def _numbers(text: str, where: str, what: str) -> list[float]:
     """Numbers separated by spaces and/or commas (SVG also allows '10-5' for 10, -5)."""
     if NUMBER_RE.sub(" ", text).strip(" \t\r\n,"):
@@ -697,7 +704,12 @@ def _circle_or_ellipse(node: _Node, where: str, viewport: Viewport | None) -> li
 
 
 def _points(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
-    values = _numbers(node.attrs.get("points", ""), where, "points")
+    text = node.attrs.get("points", "")
+    # Two numbers a point: more than this can never fit one outline, so refuse them unparsed.
+    if _more_numbers_than(text, 2 * MAX_OUTLINE_POINTS):
+        message = f"{where}: more than {MAX_OUTLINE_POINTS:,} points; simplify it"
+        raise ShapeError(message)
+    values = _numbers(text, where, "points")
     if len(values) % 2:
         message = f"{where}: points has an odd count of numbers ({len(values)}); give x,y pairs"
         raise ShapeError(message)
@@ -719,7 +731,7 @@ def _path(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
     # Every path command's numbers give at least 3/7 as many points (an arc: 7 numbers,
     # 3 or more points), so more numbers than this can never fit one outline: refuse
     # them before parsing.
-    if len(NUMBER_RE.findall(data)) > 3 * MAX_OUTLINE_POINTS:
+    if _more_numbers_than(data, 3 * MAX_OUTLINE_POINTS):
         message = f"{where}: more than {MAX_OUTLINE_POINTS:,} points in one path; simplify it"
         raise ShapeError(message)
     pen = RecordingPen()

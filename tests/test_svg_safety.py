@@ -131,6 +131,21 @@ def test_a_path_too_long_for_one_outline_is_refused(monkeypatch: pytest.MonkeyPa
         _parse(f'{SVG_OPEN}<path d="M0 0{" l1 0" * 150}"/></svg>')
 
 
+def test_a_polygon_too_long_for_one_outline_is_refused_unparsed(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setattr(svg, "MAX_OUTLINE_POINTS", 100)
+
+    def unexpected(points: list[svg.Point], closed: bool) -> list[svg.PenOp]:
+        raise AssertionError(f"{len(points)} points were parsed")
+
+    assert len(_parse(f'{SVG_OPEN}<polygon points="{"1,1 " * 100}"/></svg>').paints) == 1
+    # More than two numbers for each point allowed are refused before any becomes a point.
+    monkeypatch.setattr(svg, "_polygon", unexpected)
+    with pytest.raises(ShapeError, match=r"line 1: <polyline>: more than 100 points; simplify"):
+        _parse(f'{SVG_OPEN}<polyline points="{"1,1 " * 101}"/></svg>')
+
+
 def test_compressed_svg_is_refused() -> None:
     data = gzip.compress(f"{SVG_OPEN}</svg>".encode())
     with pytest.raises(ShapeError, match=r"\.svgz\) is not supported"):
