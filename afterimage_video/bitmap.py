@@ -1,6 +1,7 @@
 """Bitmaps to target grids: greys resampled to the cells by area average, then quantised.
 
-The image (PNG, JPEG, GIF, BMP, TIFF or WebP; its first frame) is scaled to
+The image (PNG, JPEG, GIF, BMP, TIFF or WebP; its first frame, turned upright as its
+EXIF orientation says) is scaled to
 its place on the grid like any drawing (see :mod:`fit`), keeping its pixels'
 proportions. Each cell's lightness is the mean over its area of the pixels'
 lightness (Rec. 709 luma of the stored sRGB values, see :mod:`lightness`),
@@ -19,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from PIL import Image, UnidentifiedImageError
+from PIL import ExifTags, Image, ImageOps, UnidentifiedImageError
 
 from .errors import ShapeError
 from .fit import Offset, place_drawing
@@ -82,7 +83,11 @@ def read_picture(path: Path) -> Picture:
                     )
                     raise ShapeError(message)
                 image.load()
-                return picture_from_image(image, str(path))
+                # A camera's JPEG stores its pixels sideways and says how to turn them: drawn
+                # as every viewer shows it, not as stored (and not copied when upright).
+                turned = image.getexif().get(ExifTags.Base.Orientation, 1) not in (0, 1)
+                upright = ImageOps.exif_transpose(image) if turned else image
+                return picture_from_image(upright, str(path))
     except FileNotFoundError:
         message = f"{path}: image file not found"
         raise ShapeError(message) from None

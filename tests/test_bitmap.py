@@ -60,6 +60,19 @@ def test_sixteen_bit_greys(tmp_path: Path) -> None:
     np.testing.assert_array_equal(grid, golden("bitmap-exact.txt"))
 
 
+@pytest.mark.parametrize("orientation", [3, 6, 8])
+def test_an_exif_orientation_turns_the_image_upright(tmp_path: Path, orientation: int) -> None:
+    # Stored turned by the inverse of what its tag says: read back upright, as viewers show it.
+    stored = {3: 2, 6: 1, 8: 3}[orientation]  # numpy quarter turns anticlockwise
+    image = Image.fromarray(np.rot90(_exact_image(), stored).astype(np.uint8), mode="L")
+    exif = image.getexif()
+    exif[0x0112] = orientation
+    path = tmp_path / "photo.png"
+    image.save(path, exif=exif)
+    grid = target_grid(ImageTarget(path, fit=20), SMALL, 3)
+    np.testing.assert_array_equal(grid, golden("bitmap-exact.txt"))
+
+
 def test_area_average_with_transparency(tmp_path: Path) -> None:
     # 10 x 8 pixels at fit 15: 1.5 cells a pixel, a 15 x 12 box at column 3, row 2.
     # Left 5 columns black, right 5 white; the bottom 3 rows transparent. On a white
