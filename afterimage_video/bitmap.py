@@ -91,6 +91,9 @@ def read_picture(path: Path) -> Picture:
     except FileNotFoundError:
         message = f"{path}: image file not found"
         raise ShapeError(message) from None
+    except IsADirectoryError:
+        message = f"{path}: is a folder; give the image file itself"
+        raise ShapeError(message) from None
     except UnidentifiedImageError:
         message = f"{path}: not an image in one of the formats {', '.join(FORMATS)}"
         raise ShapeError(message) from None

@@ -155,6 +155,13 @@ def test_unreadable_images_name_the_file(tmp_path: Path, content: bytes | None, 
         target_grid(ImageTarget(path), SMALL, 2)
 
 
+def test_a_folder_given_as_an_image_is_named_so(tmp_path: Path) -> None:
+    folder = tmp_path / "pictures.png"
+    folder.mkdir()
+    with pytest.raises(ShapeError, match=r"pictures\.png: is a folder; give the image file itself"):
+        target_grid(ImageTarget(folder), SMALL, 2)
+
+
 def test_truncated_png_is_an_error(tmp_path: Path) -> None:
     path = _save(tmp_path, _exact_image(), "L")
     path.write_bytes(path.read_bytes()[:60])
