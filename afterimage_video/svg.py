@@ -122,6 +122,7 @@ INHERITED = (
     "stroke-opacity",
     "color",
     "visibility",
+    "paint-order",
 )
 REFUSED_PROPERTIES = (
     "clip-path",
@@ -552,6 +553,26 @@ class _Style:
     stroke_opacity: float = 1.0
     color: str = "black"
     visible: bool = True
+    stroke_first: bool = False  # paint-order: stroke before fill
+
+
+PAINT_ORDER_KEYWORDS = ("fill", "stroke", "markers")
+
+
+def _stroke_first(value: str, where: str) -> bool:
+    """Whether a paint-order paints the stroke under the fill. Keywords not given follow in
+    their normal order (fill, stroke, markers), so 'stroke' alone means stroke, fill."""
+    given = value.split()
+    if value == "normal":
+        return False
+    if not given or len(set(given)) < len(given) or set(given) - set(PAINT_ORDER_KEYWORDS):
+        message = (
+            f"{where}: paint-order={_short(value)!r}; use normal, or some of fill, stroke and"
+            " markers, each once"
+        )
+        raise ShapeError(message)
+    order = given + [keyword for keyword in PAINT_ORDER_KEYWORDS if keyword not in given]
+    return order.index("stroke") < order.index("fill")
 
 
 def _declarations(node: _Node, where: str) -> dict[str, str]:
@@ -610,6 +631,8 @@ def _cascade(parent: _Style, declared: dict[str, str], where: str) -> _Style:
             message = f"{where}: stroke-miterlimit={given['stroke-miterlimit']!r} must be >= 1"
             raise ShapeError(message)
         changes["stroke_miterlimit"] = limit[0]
+    if "paint-order" in given:
+        changes["stroke_first"] = _stroke_first(given["paint-order"], where)
     if "visibility" in given:
         shown = {"visible": "visible", "hidden": "hidden", "collapse": "hidden"}
         changes["visible"] = _choice(given["visibility"], shown, where, "visibility") == "visible"
@@ -839,13 +862,16 @@ def _check_coordinates(ops: Sequence[PenOp], where: str, after: str) -> None:
 
 
 def _shape(node: _Node, style: _Style, ctm: Transform, where: str, drawing: _Drawing) -> None:
-    """A shape's fill, then its stroke (SVG's painting order), in the drawing's coordinates."""
+    """A shape's fill, then its stroke (SVG's painting order, or the other way round as its
+    paint-order says), in the drawing's coordinates."""
     if not style.visible:
         return
     ops = GEOMETRY[node.tag](node, where, drawing.viewport)
     if not ops:
         return
     _check_coordinates(ops, where, "")
+    if style.stroke_first:
+        _stroke(ops, style, ctm, where, drawing)
     fill = None
     if node.tag != "line" and style.fill_opacity > 0:
         fill = _colour_lightness(style.fill, where, "fill")
@@ -857,6 +883,12 @@ def _shape(node: _Node, style: _Style, ctm: Transform, where: str, drawing: _Dra
             drawing.canvas = fill
         else:
             drawing.add(outline, fill)
+    if not style.stroke_first:
+        _stroke(ops, style, ctm, where, drawing)
+
+
+def _stroke(ops: list[PenOp], style: _Style, ctm: Transform, where: str, drawing: _Drawing) -> None:
+    """A shape's stroke, outlined in its own coordinates and then transformed."""
     stroke = None
     if style.stroke_width > 0 and style.stroke_opacity > 0:
         stroke = _colour_lightness(style.stroke, where, "stroke")

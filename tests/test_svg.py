@@ -459,3 +459,36 @@ def test_unsupported_elements_say_what_to_do(body: str, advice: str) -> None:
     assert str(raised.value).endswith(
         "; supported: a, circle, ellipse, g, line, path, polygon, polyline, rect"
     )
+
+
+@pytest.mark.parametrize(
+    ("order", "stroke_first"),
+    [("normal", False), ("fill stroke", False), ("stroke", True), ("stroke fill markers", True)],
+)
+def test_paint_order_lays_the_stroke_over_or_under_the_fill(
+    tmp_path: Path, order: str, stroke_first: bool
+) -> None:
+    # One unit a cell (corner marks at 0,0 and 19,15); a 12 x 8 white rect at 4,4 with a
+    # grey stroke 4 wide: the stroke's band spans x 2..18, y 2..14 and its inner half
+    # x 6..14, y 6..10 lies on the fill. Painted last it covers that half; painted first
+    # (paint-order: stroke), the fill covers it.
+    marks = '<rect width="1" height="1" fill="white"/><rect x="19" y="15" width="1" height="1"'
+    body = (
+        f'{marks} fill="white"/><g style="paint-order: {order}"><rect x="4" y="4" width="12"'
+        ' height="8" fill="white" stroke="#808080" stroke-width="4"/></g>'
+    )
+    grid = target_grid(SvgTarget(write_svg(tmp_path, body), fit=20), SMALL, 3)
+    expected = np.ones((16, 20), dtype=np.int64)
+    expected[0, 0] = expected[15, 19] = 3
+    expected[2:14, 2:18] = 2
+    if stroke_first:
+        expected[4:12, 4:16] = 3
+    else:
+        expected[6:10, 6:14] = 3
+    np.testing.assert_array_equal(grid, expected)
+
+
+def test_a_paint_order_that_is_not_one_is_refused(tmp_path: Path) -> None:
+    body = '<rect width="4" height="4" fill="white" paint-order="stroke stroke"/>'
+    with pytest.raises(ShapeError, match=r"<rect>: paint-order='stroke stroke'; use normal"):
+        target_grid(SvgTarget(write_svg(tmp_path, body)), SMALL, 2)
