@@ -44,6 +44,7 @@ from xml.parsers import expat
 from fontTools.misc.transform import Transform
 from fontTools.pens.recordingPen import RecordingPen
 from fontTools.svgLib.path import parse_path
+from fontTools.svgLib.path.arc import EllipticalArc
 
 from .csscolour import parse_colour
 from .errors import ShapeError
@@ -747,6 +748,38 @@ def _line(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
     return _polygon([(ends[0], ends[1]), (ends[2], ends[3])], closed=False)
 
 
+class _Arc(EllipticalArc):  # type: ignore[misc]  # fontTools has no type hints
+    """svgLib's arc as SVG's implementation notes define the out-of-range cases: a zero radius
+    is a straight line to the end point (svgLib draws nothing), and radii too small to reach it
+    are scaled up first, so that radii like 1e-300 do not underflow when squared."""
+
+    def __init__(
+        self,
+        current_point: complex,
+        rx: float,
+        ry: float,
+        rotation: float,
+        large: bool,
+        sweep: bool,
+        target_point: complex,
+    ) -> None:
+        half_chord = abs(target_point - current_point) / 2
+        largest = max(abs(rx), abs(ry))
+        if 0 < largest < half_chord:
+            # Too small either way: the notes scale both radii until the arc just reaches, so
+            # a common factor first changes nothing but the rounding.
+            rx, ry = rx * (half_chord / largest), ry * (half_chord / largest)
+        super().__init__(current_point, rx, ry, rotation, large, sweep, target_point)
+
+    def draw(self, pen: RecordingPen) -> None:
+        if not (self.rx and self.ry):
+            end = self.target_point
+            if end != self.current_point:
+                pen.lineTo((end.real, end.imag))
+            return
+        super().draw(pen)
+
+
 def _path(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
     data = node.attrs.get("d", "").strip()
     if not data or data == "none":
@@ -759,7 +792,7 @@ def _path(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
         raise ShapeError(message)
     pen = RecordingPen()
     try:
-        parse_path(data, pen)
+        parse_path(data, pen, arc_class=_Arc)
     except (ZeroDivisionError, OverflowError):
         # Only arcs compute: their radii squared underflow to 0 or overflow to infinity.
         message = (

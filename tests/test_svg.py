@@ -492,3 +492,30 @@ def test_a_paint_order_that_is_not_one_is_refused(tmp_path: Path) -> None:
     body = '<rect width="4" height="4" fill="white" paint-order="stroke stroke"/>'
     with pytest.raises(ShapeError, match=r"<rect>: paint-order='stroke stroke'; use normal"):
         target_grid(SvgTarget(write_svg(tmp_path, body)), SMALL, 2)
+
+
+@pytest.mark.parametrize(
+    ("arc", "same_as"),
+    [
+        # SVG's implementation notes: a zero radius makes the arc a straight line ...
+        ("M 4 4 A 0 0 0 0 1 16 14 L 4 14 Z", "M 4 4 L 16 14 L 4 14 Z"),
+        ("M 4 4 a 3 0 0 0 1 12 10 L 4 14 Z", "M 4 4 l 12 10 L 4 14 Z"),
+        # ... and radii too small to reach the end point are scaled up until they just do,
+        # so any radii of one ratio give the half ellipse over the chord.
+        ("M 4 8 A 1e-300 1e-300 0 0 0 12 8 Z", "M 4 8 A 4 4 0 0 0 12 8 Z"),
+        ("M 4 8 A 1 0.5 0 0 0 12 8 Z", "M 4 8 A 4 2 0 0 0 12 8 Z"),
+    ],
+)
+def test_out_of_range_arc_radii_follow_the_svg_notes(
+    tmp_path: Path, arc: str, same_as: str
+) -> None:
+    def grid(path_data: str, name: str) -> np.ndarray:
+        body = (
+            '<rect width="1" height="1" fill="white"/><rect x="19" y="15" width="1" height="1"'
+            f' fill="white"/><path d="{path_data}" fill="white"/>'
+        )
+        return target_grid(SvgTarget(write_svg(tmp_path, body, name), fit=20), SMALL, 2)
+
+    expected = grid(same_as, "expected.svg")
+    assert (expected == 2).sum() > 10  # the arc or line encloses a real area
+    np.testing.assert_array_equal(grid(arc, "arc.svg"), expected)

@@ -163,7 +163,7 @@ def test_compressed_svg_is_refused() -> None:
         ('<path d="M 0 0 A 1 1 0 2 1 3 3"/>', r"<path>: bad path data"),
         ('<path d="M 0 0 L 1e999 0"/>', r"<path>: path data has a number too large"),
         ('<path d="M 1 1 A 1e300 1e300 0 1 1 5 5"/>', r"<path>: an arc .* radii too small or"),
-        ('<path d="M 1 1 A 1e-300 1e-300 0 1 1 5 5"/>', r"<path>: an arc .* radii too small"),
+        ('<path d="M 1 1 A 1 1e-300 0 1 1 5 5"/>', r"<path>: an arc .* radii too small or"),
         ('<polygon points="1,2 3"/>', r"<polygon>: points has an odd count"),
         ('<polyline points="1,2 x"/>', r"<polyline>: points '1,2 x' is not a list of numbers"),
         ('<rect width="2" height="2" fill="url(#g)"/>', r"<rect>: fill 'url\(#g\)' .*gradient"),
