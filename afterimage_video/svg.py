@@ -66,6 +66,9 @@ MAX_BYTES = 4 * 1024 * 1024
 MAX_ELEMENTS = 5_000
 MAX_DEPTH = 64
 MAX_POINTS = 100_000
+# Transform functions (translate(), rotate(), ...) in all the drawing's transform lists: an
+# editor writes one an element, while 4 MiB of them would take seconds to compose.
+MAX_TRANSFORMS = 10_000
 # Coordinates, in user units and after transforms, lie within +-MAX_COORDINATE: two such
 # numbers never overflow when subtracted or summed, so a drawing's size is always finite.
 MAX_COORDINATE = 1e15
@@ -834,6 +837,18 @@ class _Drawing:
     paints: list[SvgPaint] = field(default_factory=list)
     points: int = 0
     canvas: float | None = None
+    transforms: int = 0
+
+    def transform(self, text: str, where: str) -> Transform:
+        """A transform list, counted against MAX_TRANSFORMS before it is parsed."""
+        self.transforms += text.count("(")
+        if self.transforms > MAX_TRANSFORMS:
+            message = (
+                f"{where}: more than {MAX_TRANSFORMS:,} transform functions in the drawing;"
+                " simplify it"
+            )
+            raise ShapeError(message)
+        return parse_transform(text, where)
 
     def add(self, outline: Outline, lightness: float) -> None:
         points = point_count(outline.ops)
@@ -967,7 +982,7 @@ def _walk(node: _Node, style: _Style, ctm: Transform, drawing: _Drawing) -> None
         child_style = _cascade(style, declared, where)
         child_ctm = ctm
         if "transform" in child.attrs:
-            child_ctm = ctm.transform(parse_transform(child.attrs["transform"], where))
+            child_ctm = ctm.transform(drawing.transform(child.attrs["transform"], where))
         if child.tag in CONTAINERS:
             _walk(child, child_style, child_ctm, drawing)
         else:
@@ -989,7 +1004,7 @@ def parse_svg(data: bytes, name: str) -> SvgDrawing:
     style = _cascade(_Style(), declared, where)
     ctm = Transform()
     if "transform" in root.attrs:
-        ctm = parse_transform(root.attrs["transform"], where)
+        ctm = drawing.transform(root.attrs["transform"], where)
     _walk(root, style, ctm, drawing)
     return SvgDrawing(name, tuple(drawing.paints), drawing.canvas)
 

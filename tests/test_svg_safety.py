@@ -104,6 +104,28 @@ def test_too_many_elements_are_refused() -> None:
         _parse(SVG_OPEN + "<g/>" * svg.MAX_ELEMENTS + "</svg>")
 
 
+def test_too_many_transform_functions_are_refused(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(svg, "MAX_TRANSFORMS", 10)
+    parsed: list[str] = []
+    parse = svg.parse_transform
+
+    def recorded(text: str, where: str) -> svg.Transform:
+        parsed.append(text)
+        return parse(text, where)
+
+    monkeypatch.setattr(svg, "parse_transform", recorded)
+    # Ten in all, on the root, a group and a shape, are composed.
+    shape = '<rect width="4" height="4" fill="white" transform="scale(1) translate(1 1)"/>'
+    group = f'<g transform="{"rotate(0) " * 5}">{shape}</g>'
+    root = SVG_OPEN.replace("<svg ", '<svg transform="skewX(0) skewY(0) matrix(1 0 0 1 0 0)" ')
+    assert len(_parse(f"{root}{group}</svg>").paints) == 1
+    # One more is refused before its list is parsed.
+    parsed.clear()
+    with pytest.raises(ShapeError, match=r"line 1: <rect>: more than 10 transform functions"):
+        _parse(f"{root}{group.replace('scale(1)', 'scale(1) scale(1)')}</svg>")
+    assert len(parsed) == 2  # the root's and the group's
+
+
 def test_deep_nesting_is_refused() -> None:
     depth = svg.MAX_DEPTH + 1
     with pytest.raises(ShapeError, match="nested more than 64 deep"):
