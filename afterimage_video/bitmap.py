@@ -13,6 +13,7 @@ thresholds. Cells outside the image keep the background level; a cell is
 
 from __future__ import annotations
 
+import struct
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -69,10 +70,22 @@ def picture_from_image(image: Image.Image, name: str) -> Picture:
     return Picture(name, np.asarray(rgba, dtype=np.uint8))
 
 
+def _orientation(image: Image.Image) -> int:
+    """The EXIF orientation, 1 for upright; EXIF data that cannot be read leaves the pixels as
+    they are stored, as most viewers do."""
+    try:
+        return int(image.getexif().get(ExifTags.Base.Orientation, 1))
+    except (SyntaxError, ValueError, TypeError, OSError, struct.error):
+        return 1
+
+
 def read_picture(path: Path) -> Picture:
     """Open an image, refusing one whose pixel count is over MAX_PIXELS before decoding it."""
     try:
         with warnings.catch_warnings():
+            # Pillow warns of damaged metadata (TIFF tags, EXIF) that it skips, in lines naming
+            # its own source: the pixels decide, read or refused with the reason.
+            warnings.simplefilter("ignore")
             warnings.simplefilter("error", Image.DecompressionBombWarning)
             with Image.open(path, formats=FORMATS) as image:
                 width, height = image.size
@@ -85,7 +98,7 @@ def read_picture(path: Path) -> Picture:
                 image.load()
                 # A camera's JPEG stores its pixels sideways and says how to turn them: drawn
                 # as every viewer shows it, not as stored (and not copied when upright).
-                turned = image.getexif().get(ExifTags.Base.Orientation, 1) not in (0, 1)
+                turned = _orientation(image) not in (0, 1)
                 upright = ImageOps.exif_transpose(image) if turned else image
                 return picture_from_image(upright, str(path))
     except FileNotFoundError:

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import io
+import struct
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
-from PIL import Image
+from PIL import Image, TiffImagePlugin
 from shapes_helpers import SMALL, golden
 
 from afterimage_video import bitmap
@@ -71,6 +74,39 @@ def test_an_exif_orientation_turns_the_image_upright(tmp_path: Path, orientation
     image.save(path, exif=exif)
     grid = target_grid(ImageTarget(path, fit=20), SMALL, 3)
     np.testing.assert_array_equal(grid, golden("bitmap-exact.txt"))
+
+
+def test_unreadable_exif_data_leaves_the_pixels_as_stored(tmp_path: Path) -> None:
+    image = Image.fromarray(_exact_image().astype(np.uint8), mode="L")
+    path = tmp_path / "photo.png"
+    image.save(path, exif=b"not a TIFF header")  # Pillow cannot parse it when asked
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        grid = target_grid(ImageTarget(path, fit=20), SMALL, 3)
+    np.testing.assert_array_equal(grid, golden("bitmap-exact.txt"))
+    assert [str(warning.message) for warning in caught] == []
+
+
+def test_damaged_metadata_is_skipped_without_warning_lines(tmp_path: Path) -> None:
+    # A TIFF whose description tag claims 2 GB: Pillow skips it with a warning each time it
+    # reads the tags, which would print its own source lines above the output.
+    info = TiffImagePlugin.ImageFileDirectory_v2()
+    info[270] = "a description long enough to be stored outside its entry"
+    buffer = io.BytesIO()
+    Image.fromarray(_exact_image().astype(np.uint8), mode="L").save(buffer, "TIFF", tiffinfo=info)
+    data = bytearray(buffer.getvalue())
+    directory = struct.unpack_from("<I", data, 4)[0]
+    for entry in range(struct.unpack_from("<H", data, directory)[0]):
+        at = directory + 2 + 12 * entry
+        if struct.unpack_from("<H", data, at)[0] == 270:
+            struct.pack_into("<I", data, at + 4, 0x7FFFFFFF)
+    path = tmp_path / "scan.tiff"
+    path.write_bytes(bytes(data))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        grid = target_grid(ImageTarget(path, fit=20), SMALL, 3)
+    np.testing.assert_array_equal(grid, golden("bitmap-exact.txt"))
+    assert [str(warning.message) for warning in caught] == []
 
 
 def test_area_average_with_transparency(tmp_path: Path) -> None:
