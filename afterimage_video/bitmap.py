@@ -1,6 +1,7 @@
 """Bitmaps to target grids: greys resampled to the cells by area average, then quantised.
 
-The image (PNG, JPEG, GIF, BMP, TIFF or WebP; its first frame) is scaled to
+The image (PNG, JPEG, GIF, BMP, TIFF or WebP; its first frame, turned upright as its
+EXIF orientation says) is scaled to
 its place on the grid like any drawing (see :mod:`fit`), keeping its pixels'
 proportions. Each cell's lightness is the mean over its area of the pixels'
 lightness (Rec. 709 luma of the stored sRGB values, see :mod:`lightness`),
@@ -12,6 +13,7 @@ thresholds. Cells outside the image keep the background level; a cell is
 
 from __future__ import annotations
 
+import struct
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -19,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from PIL import Image, UnidentifiedImageError
+from PIL import ExifTags, Image, ImageOps, UnidentifiedImageError
 
 from .errors import ShapeError
 from .fit import Offset, place_drawing
@@ -68,10 +70,22 @@ def picture_from_image(image: Image.Image, name: str) -> Picture:
     return Picture(name, np.asarray(rgba, dtype=np.uint8))
 
 
+def _orientation(image: Image.Image) -> int:
+    """The EXIF orientation, 1 for upright; EXIF data that cannot be read leaves the pixels as
+    they are stored, as most viewers do."""
+    try:
+        return int(image.getexif().get(ExifTags.Base.Orientation, 1))
+    except (SyntaxError, ValueError, TypeError, OSError, struct.error):
+        return 1
+
+
 def read_picture(path: Path) -> Picture:
     """Open an image, refusing one whose pixel count is over MAX_PIXELS before decoding it."""
     try:
         with warnings.catch_warnings():
+            # Pillow warns of damaged metadata (TIFF tags, EXIF) that it skips, in lines naming
+            # its own source: the pixels decide, read or refused with the reason.
+            warnings.simplefilter("ignore")
             warnings.simplefilter("error", Image.DecompressionBombWarning)
             with Image.open(path, formats=FORMATS) as image:
                 width, height = image.size
@@ -82,9 +96,16 @@ def read_picture(path: Path) -> Picture:
                     )
                     raise ShapeError(message)
                 image.load()
-                return picture_from_image(image, str(path))
+                # A camera's JPEG stores its pixels sideways and says how to turn them: drawn
+                # as every viewer shows it, not as stored (and not copied when upright).
+                turned = _orientation(image) not in (0, 1)
+                upright = ImageOps.exif_transpose(image) if turned else image
+                return picture_from_image(upright, str(path))
     except FileNotFoundError:
         message = f"{path}: image file not found"
+        raise ShapeError(message) from None
+    except IsADirectoryError:
+        message = f"{path}: is a folder; give the image file itself"
         raise ShapeError(message) from None
     except UnidentifiedImageError:
         message = f"{path}: not an image in one of the formats {', '.join(FORMATS)}"

@@ -33,6 +33,7 @@ drawing's size.
 from __future__ import annotations
 
 import codecs
+import itertools
 import math
 import re
 from collections.abc import Sequence
@@ -43,6 +44,7 @@ from xml.parsers import expat
 from fontTools.misc.transform import Transform
 from fontTools.pens.recordingPen import RecordingPen
 from fontTools.svgLib.path import parse_path
+from fontTools.svgLib.path.arc import EllipticalArc
 
 from .csscolour import parse_colour
 from .errors import ShapeError
@@ -64,6 +66,9 @@ MAX_BYTES = 4 * 1024 * 1024
 MAX_ELEMENTS = 5_000
 MAX_DEPTH = 64
 MAX_POINTS = 100_000
+# Transform functions (translate(), rotate(), ...) in all the drawing's transform lists: an
+# editor writes one an element, while 4 MiB of them would take seconds to compose.
+MAX_TRANSFORMS = 10_000
 # Coordinates, in user units and after transforms, lie within +-MAX_COORDINATE: two such
 # numbers never overflow when subtracted or summed, so a drawing's size is always finite.
 MAX_COORDINATE = 1e15
@@ -121,6 +126,7 @@ INHERITED = (
     "stroke-opacity",
     "color",
     "visibility",
+    "paint-order",
 )
 REFUSED_PROPERTIES = (
     "clip-path",
@@ -339,6 +345,19 @@ def parse_xml(data: bytes, name: str) -> _Node:
         return 0
 
     parser.ExternalEntityRefHandler = external
+
+    def instruction(target: str, data: str) -> None:
+        # A style sheet linked from outside the drawing (never fetched) would restyle it, as a
+        # <style> element would: refused alike rather than drawn in the wrong colours.
+        if target == "xml-stylesheet":
+            message = (
+                f"{name} line {parser.CurrentLineNumber}: <?xml-stylesheet?>: CSS style sheets"
+                ' are not supported; use presentation attributes (fill=...) or style="..."'
+                " on the elements"
+            )
+            raise ShapeError(message)
+
+    parser.ProcessingInstructionHandler = instruction
     try:
         parser.Parse(data, True)
     except expat.ExpatError as error:
@@ -359,6 +378,12 @@ def parse_xml(data: bytes, name: str) -> _Node:
 
 def _short(text: str) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _more_numbers_than(text: str, limit: int) -> bool:
+    """Whether `text` holds more than `limit` numbers, counted without keeping them (a 4 MiB
+    attribute can hold two million)."""
+    return sum(1 for _ in itertools.islice(NUMBER_RE.finditer(text), limit + 1)) > limit
 
 
 def _numbers(text: str, where: str, what: str) -> list[float]:
@@ -532,6 +557,26 @@ class _Style:
     stroke_opacity: float = 1.0
     color: str = "black"
     visible: bool = True
+    stroke_first: bool = False  # paint-order: stroke before fill
+
+
+PAINT_ORDER_KEYWORDS = ("fill", "stroke", "markers")
+
+
+def _stroke_first(value: str, where: str) -> bool:
+    """Whether a paint-order paints the stroke under the fill. Keywords not given follow in
+    their normal order (fill, stroke, markers), so 'stroke' alone means stroke, fill."""
+    given = value.split()
+    if value == "normal":
+        return False
+    if not given or len(set(given)) < len(given) or set(given) - set(PAINT_ORDER_KEYWORDS):
+        message = (
+            f"{where}: paint-order={_short(value)!r}; use normal, or some of fill, stroke and"
+            " markers, each once"
+        )
+        raise ShapeError(message)
+    order = given + [keyword for keyword in PAINT_ORDER_KEYWORDS if keyword not in given]
+    return order.index("stroke") < order.index("fill")
 
 
 def _declarations(node: _Node, where: str) -> dict[str, str]:
@@ -590,6 +635,8 @@ def _cascade(parent: _Style, declared: dict[str, str], where: str) -> _Style:
             message = f"{where}: stroke-miterlimit={given['stroke-miterlimit']!r} must be >= 1"
             raise ShapeError(message)
         changes["stroke_miterlimit"] = limit[0]
+    if "paint-order" in given:
+        changes["stroke_first"] = _stroke_first(given["paint-order"], where)
     if "visibility" in given:
         shown = {"visible": "visible", "hidden": "hidden", "collapse": "hidden"}
         changes["visible"] = _choice(given["visibility"], shown, where, "visibility") == "visible"
@@ -684,7 +731,12 @@ def _circle_or_ellipse(node: _Node, where: str, viewport: Viewport | None) -> li
 
 
 def _points(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
-    values = _numbers(node.attrs.get("points", ""), where, "points")
+    text = node.attrs.get("points", "")
+    # Two numbers a point: more than this can never fit one outline, so refuse them unparsed.
+    if _more_numbers_than(text, 2 * MAX_OUTLINE_POINTS):
+        message = f"{where}: more than {MAX_OUTLINE_POINTS:,} points; simplify it"
+        raise ShapeError(message)
+    values = _numbers(text, where, "points")
     if len(values) % 2:
         message = f"{where}: points has an odd count of numbers ({len(values)}); give x,y pairs"
         raise ShapeError(message)
@@ -699,6 +751,38 @@ def _line(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
     return _polygon([(ends[0], ends[1]), (ends[2], ends[3])], closed=False)
 
 
+class _Arc(EllipticalArc):  # type: ignore[misc]  # fontTools has no type hints
+    """svgLib's arc as SVG's implementation notes define the out-of-range cases: a zero radius
+    is a straight line to the end point (svgLib draws nothing), and radii too small to reach it
+    are scaled up first, so that radii like 1e-300 do not underflow when squared."""
+
+    def __init__(
+        self,
+        current_point: complex,
+        rx: float,
+        ry: float,
+        rotation: float,
+        large: bool,
+        sweep: bool,
+        target_point: complex,
+    ) -> None:
+        half_chord = abs(target_point - current_point) / 2
+        largest = max(abs(rx), abs(ry))
+        if 0 < largest < half_chord:
+            # Too small either way: the notes scale both radii until the arc just reaches, so
+            # a common factor first changes nothing but the rounding.
+            rx, ry = rx * (half_chord / largest), ry * (half_chord / largest)
+        super().__init__(current_point, rx, ry, rotation, large, sweep, target_point)
+
+    def draw(self, pen: RecordingPen) -> None:
+        if not (self.rx and self.ry):
+            end = self.target_point
+            if end != self.current_point:
+                pen.lineTo((end.real, end.imag))
+            return
+        super().draw(pen)
+
+
 def _path(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
     data = node.attrs.get("d", "").strip()
     if not data or data == "none":
@@ -706,13 +790,20 @@ def _path(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
     # Every path command's numbers give at least 3/7 as many points (an arc: 7 numbers,
     # 3 or more points), so more numbers than this can never fit one outline: refuse
     # them before parsing.
-    if len(NUMBER_RE.findall(data)) > 3 * MAX_OUTLINE_POINTS:
+    if _more_numbers_than(data, 3 * MAX_OUTLINE_POINTS):
         message = f"{where}: more than {MAX_OUTLINE_POINTS:,} points in one path; simplify it"
         raise ShapeError(message)
     pen = RecordingPen()
     try:
-        parse_path(data, pen)
-    except (ValueError, IndexError, ZeroDivisionError, OverflowError, TypeError) as error:
+        parse_path(data, pen, arc_class=_Arc)
+    except (ZeroDivisionError, OverflowError):
+        # Only arcs compute: their radii squared underflow to 0 or overflow to infinity.
+        message = (
+            f"{where}: an arc (A or a) has radii too small or too large to draw; give radii"
+            " nearer the size of the drawing"
+        )
+        raise ShapeError(message) from None
+    except (ValueError, IndexError, TypeError) as error:
         message = f"{where}: bad path data: {_short(str(error))}"
         raise ShapeError(message) from None
     # svgLib's points are pairs of floats already.
@@ -746,6 +837,18 @@ class _Drawing:
     paints: list[SvgPaint] = field(default_factory=list)
     points: int = 0
     canvas: float | None = None
+    transforms: int = 0
+
+    def transform(self, text: str, where: str) -> Transform:
+        """A transform list, counted against MAX_TRANSFORMS before it is parsed."""
+        self.transforms += text.count("(")
+        if self.transforms > MAX_TRANSFORMS:
+            message = (
+                f"{where}: more than {MAX_TRANSFORMS:,} transform functions in the drawing;"
+                " simplify it"
+            )
+            raise ShapeError(message)
+        return parse_transform(text, where)
 
     def add(self, outline: Outline, lightness: float) -> None:
         points = point_count(outline.ops)
@@ -807,13 +910,16 @@ def _check_coordinates(ops: Sequence[PenOp], where: str, after: str) -> None:
 
 
 def _shape(node: _Node, style: _Style, ctm: Transform, where: str, drawing: _Drawing) -> None:
-    """A shape's fill, then its stroke (SVG's painting order), in the drawing's coordinates."""
+    """A shape's fill, then its stroke (SVG's painting order, or the other way round as its
+    paint-order says), in the drawing's coordinates."""
     if not style.visible:
         return
     ops = GEOMETRY[node.tag](node, where, drawing.viewport)
     if not ops:
         return
     _check_coordinates(ops, where, "")
+    if style.stroke_first:
+        _stroke(ops, style, ctm, where, drawing)
     fill = None
     if node.tag != "line" and style.fill_opacity > 0:
         fill = _colour_lightness(style.fill, where, "fill")
@@ -825,6 +931,12 @@ def _shape(node: _Node, style: _Style, ctm: Transform, where: str, drawing: _Dra
             drawing.canvas = fill
         else:
             drawing.add(outline, fill)
+    if not style.stroke_first:
+        _stroke(ops, style, ctm, where, drawing)
+
+
+def _stroke(ops: list[PenOp], style: _Style, ctm: Transform, where: str, drawing: _Drawing) -> None:
+    """A shape's stroke, outlined in its own coordinates and then transformed."""
     stroke = None
     if style.stroke_width > 0 and style.stroke_opacity > 0:
         stroke = _colour_lightness(style.stroke, where, "stroke")
@@ -870,7 +982,7 @@ def _walk(node: _Node, style: _Style, ctm: Transform, drawing: _Drawing) -> None
         child_style = _cascade(style, declared, where)
         child_ctm = ctm
         if "transform" in child.attrs:
-            child_ctm = ctm.transform(parse_transform(child.attrs["transform"], where))
+            child_ctm = ctm.transform(drawing.transform(child.attrs["transform"], where))
         if child.tag in CONTAINERS:
             _walk(child, child_style, child_ctm, drawing)
         else:
@@ -892,7 +1004,7 @@ def parse_svg(data: bytes, name: str) -> SvgDrawing:
     style = _cascade(_Style(), declared, where)
     ctm = Transform()
     if "transform" in root.attrs:
-        ctm = parse_transform(root.attrs["transform"], where)
+        ctm = drawing.transform(root.attrs["transform"], where)
     _walk(root, style, ctm, drawing)
     return SvgDrawing(name, tuple(drawing.paints), drawing.canvas)
 

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import io
+import struct
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
-from PIL import Image
+from PIL import Image, TiffImagePlugin
 from shapes_helpers import SMALL, golden
 
 from afterimage_video import bitmap
@@ -58,6 +61,52 @@ def test_sixteen_bit_greys(tmp_path: Path) -> None:
     Image.fromarray(pixels).save(path)
     grid = target_grid(ImageTarget(path, fit=20), SMALL, 3)
     np.testing.assert_array_equal(grid, golden("bitmap-exact.txt"))
+
+
+@pytest.mark.parametrize("orientation", [3, 6, 8])
+def test_an_exif_orientation_turns_the_image_upright(tmp_path: Path, orientation: int) -> None:
+    # Stored turned by the inverse of what its tag says: read back upright, as viewers show it.
+    stored = {3: 2, 6: 1, 8: 3}[orientation]  # numpy quarter turns anticlockwise
+    image = Image.fromarray(np.rot90(_exact_image(), stored).astype(np.uint8), mode="L")
+    exif = image.getexif()
+    exif[0x0112] = orientation
+    path = tmp_path / "photo.png"
+    image.save(path, exif=exif)
+    grid = target_grid(ImageTarget(path, fit=20), SMALL, 3)
+    np.testing.assert_array_equal(grid, golden("bitmap-exact.txt"))
+
+
+def test_unreadable_exif_data_leaves_the_pixels_as_stored(tmp_path: Path) -> None:
+    image = Image.fromarray(_exact_image().astype(np.uint8), mode="L")
+    path = tmp_path / "photo.png"
+    image.save(path, exif=b"not a TIFF header")  # Pillow cannot parse it when asked
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        grid = target_grid(ImageTarget(path, fit=20), SMALL, 3)
+    np.testing.assert_array_equal(grid, golden("bitmap-exact.txt"))
+    assert [str(warning.message) for warning in caught] == []
+
+
+def test_damaged_metadata_is_skipped_without_warning_lines(tmp_path: Path) -> None:
+    # A TIFF whose description tag claims 2 GB: Pillow skips it with a warning each time it
+    # reads the tags, which would print its own source lines above the output.
+    info = TiffImagePlugin.ImageFileDirectory_v2()
+    info[270] = "a description long enough to be stored outside its entry"
+    buffer = io.BytesIO()
+    Image.fromarray(_exact_image().astype(np.uint8), mode="L").save(buffer, "TIFF", tiffinfo=info)
+    data = bytearray(buffer.getvalue())
+    directory = struct.unpack_from("<I", data, 4)[0]
+    for entry in range(struct.unpack_from("<H", data, directory)[0]):
+        at = directory + 2 + 12 * entry
+        if struct.unpack_from("<H", data, at)[0] == 270:
+            struct.pack_into("<I", data, at + 4, 0x7FFFFFFF)
+    path = tmp_path / "scan.tiff"
+    path.write_bytes(bytes(data))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        grid = target_grid(ImageTarget(path, fit=20), SMALL, 3)
+    np.testing.assert_array_equal(grid, golden("bitmap-exact.txt"))
+    assert [str(warning.message) for warning in caught] == []
 
 
 def test_area_average_with_transparency(tmp_path: Path) -> None:
@@ -140,6 +189,13 @@ def test_unreadable_images_name_the_file(tmp_path: Path, content: bytes | None, 
         path.write_bytes(content)
     with pytest.raises(ShapeError, match=f"broken.png: {match}"):
         target_grid(ImageTarget(path), SMALL, 2)
+
+
+def test_a_folder_given_as_an_image_is_named_so(tmp_path: Path) -> None:
+    folder = tmp_path / "pictures.png"
+    folder.mkdir()
+    with pytest.raises(ShapeError, match=r"pictures\.png: is a folder; give the image file itself"):
+        target_grid(ImageTarget(folder), SMALL, 2)
 
 
 def test_truncated_png_is_an_error(tmp_path: Path) -> None:

@@ -459,3 +459,63 @@ def test_unsupported_elements_say_what_to_do(body: str, advice: str) -> None:
     assert str(raised.value).endswith(
         "; supported: a, circle, ellipse, g, line, path, polygon, polyline, rect"
     )
+
+
+@pytest.mark.parametrize(
+    ("order", "stroke_first"),
+    [("normal", False), ("fill stroke", False), ("stroke", True), ("stroke fill markers", True)],
+)
+def test_paint_order_lays_the_stroke_over_or_under_the_fill(
+    tmp_path: Path, order: str, stroke_first: bool
+) -> None:
+    # One unit a cell (corner marks at 0,0 and 19,15); a 12 x 8 white rect at 4,4 with a
+    # grey stroke 4 wide: the stroke's band spans x 2..18, y 2..14 and its inner half
+    # x 6..14, y 6..10 lies on the fill. Painted last it covers that half; painted first
+    # (paint-order: stroke), the fill covers it.
+    marks = '<rect width="1" height="1" fill="white"/><rect x="19" y="15" width="1" height="1"'
+    body = (
+        f'{marks} fill="white"/><g style="paint-order: {order}"><rect x="4" y="4" width="12"'
+        ' height="8" fill="white" stroke="#808080" stroke-width="4"/></g>'
+    )
+    grid = target_grid(SvgTarget(write_svg(tmp_path, body), fit=20), SMALL, 3)
+    expected = np.ones((16, 20), dtype=np.int64)
+    expected[0, 0] = expected[15, 19] = 3
+    expected[2:14, 2:18] = 2
+    if stroke_first:
+        expected[4:12, 4:16] = 3
+    else:
+        expected[6:10, 6:14] = 3
+    np.testing.assert_array_equal(grid, expected)
+
+
+def test_a_paint_order_that_is_not_one_is_refused(tmp_path: Path) -> None:
+    body = '<rect width="4" height="4" fill="white" paint-order="stroke stroke"/>'
+    with pytest.raises(ShapeError, match=r"<rect>: paint-order='stroke stroke'; use normal"):
+        target_grid(SvgTarget(write_svg(tmp_path, body)), SMALL, 2)
+
+
+@pytest.mark.parametrize(
+    ("arc", "same_as"),
+    [
+        # SVG's implementation notes: a zero radius makes the arc a straight line ...
+        ("M 4 4 A 0 0 0 0 1 16 14 L 4 14 Z", "M 4 4 L 16 14 L 4 14 Z"),
+        ("M 4 4 a 3 0 0 0 1 12 10 L 4 14 Z", "M 4 4 l 12 10 L 4 14 Z"),
+        # ... and radii too small to reach the end point are scaled up until they just do,
+        # so any radii of one ratio give the half ellipse over the chord.
+        ("M 4 8 A 1e-300 1e-300 0 0 0 12 8 Z", "M 4 8 A 4 4 0 0 0 12 8 Z"),
+        ("M 4 8 A 1 0.5 0 0 0 12 8 Z", "M 4 8 A 4 2 0 0 0 12 8 Z"),
+    ],
+)
+def test_out_of_range_arc_radii_follow_the_svg_notes(
+    tmp_path: Path, arc: str, same_as: str
+) -> None:
+    def grid(path_data: str, name: str) -> np.ndarray:
+        body = (
+            '<rect width="1" height="1" fill="white"/><rect x="19" y="15" width="1" height="1"'
+            f' fill="white"/><path d="{path_data}" fill="white"/>'
+        )
+        return target_grid(SvgTarget(write_svg(tmp_path, body, name), fit=20), SMALL, 2)
+
+    expected = grid(same_as, "expected.svg")
+    assert (expected == 2).sum() > 10  # the arc or line encloses a real area
+    np.testing.assert_array_equal(grid(arc, "arc.svg"), expected)

@@ -71,6 +71,17 @@ def test_the_usual_public_svg_doctype_is_accepted() -> None:
     assert [paint.lightness for paint in _parse(text).paints] == [1.0]
 
 
+def test_a_linked_style_sheet_is_refused_like_a_style_element() -> None:
+    text = f'<?xml version="1.0"?>\n<?xml-stylesheet href="s.css"?>\n{SVG_OPEN}<rect/></svg>'
+    with pytest.raises(ShapeError, match=r"t.svg line 2: <\?xml-stylesheet\?>: CSS style sheets"):
+        _parse(text)
+
+
+def test_other_processing_instructions_are_ignored() -> None:
+    body = '<?editor-hint x?><rect width="4" height="4" fill="white"/>'
+    assert len(_parse(f"{SVG_OPEN}{body}</svg>").paints) == 1
+
+
 def test_undefined_entity_is_an_error_with_its_place() -> None:
     with pytest.raises(
         ShapeError, match=r"t.svg line 2, column \d+: not well-formed XML: undefined"
@@ -91,6 +102,28 @@ def test_huge_file_is_refused_unread(tmp_path: Path) -> None:
 def test_too_many_elements_are_refused() -> None:
     with pytest.raises(ShapeError, match="more than 5,000 elements"):
         _parse(SVG_OPEN + "<g/>" * svg.MAX_ELEMENTS + "</svg>")
+
+
+def test_too_many_transform_functions_are_refused(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(svg, "MAX_TRANSFORMS", 10)
+    parsed: list[str] = []
+    parse = svg.parse_transform
+
+    def recorded(text: str, where: str) -> svg.Transform:
+        parsed.append(text)
+        return parse(text, where)
+
+    monkeypatch.setattr(svg, "parse_transform", recorded)
+    # Ten in all, on the root, a group and a shape, are composed.
+    shape = '<rect width="4" height="4" fill="white" transform="scale(1) translate(1 1)"/>'
+    group = f'<g transform="{"rotate(0) " * 5}">{shape}</g>'
+    root = SVG_OPEN.replace("<svg ", '<svg transform="skewX(0) skewY(0) matrix(1 0 0 1 0 0)" ')
+    assert len(_parse(f"{root}{group}</svg>").paints) == 1
+    # One more is refused before its list is parsed.
+    parsed.clear()
+    with pytest.raises(ShapeError, match=r"line 1: <rect>: more than 10 transform functions"):
+        _parse(f"{root}{group.replace('scale(1)', 'scale(1) scale(1)')}</svg>")
+    assert len(parsed) == 2  # the root's and the group's
 
 
 def test_deep_nesting_is_refused() -> None:
@@ -120,6 +153,21 @@ def test_a_path_too_long_for_one_outline_is_refused(monkeypatch: pytest.MonkeyPa
         _parse(f'{SVG_OPEN}<path d="M0 0{" l1 0" * 150}"/></svg>')
 
 
+def test_a_polygon_too_long_for_one_outline_is_refused_unparsed(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setattr(svg, "MAX_OUTLINE_POINTS", 100)
+
+    def unexpected(points: list[svg.Point], closed: bool) -> list[svg.PenOp]:
+        raise AssertionError(f"{len(points)} points were parsed")
+
+    assert len(_parse(f'{SVG_OPEN}<polygon points="{"1,1 " * 100}"/></svg>').paints) == 1
+    # More than two numbers for each point allowed are refused before any becomes a point.
+    monkeypatch.setattr(svg, "_polygon", unexpected)
+    with pytest.raises(ShapeError, match=r"line 1: <polyline>: more than 100 points; simplify"):
+        _parse(f'{SVG_OPEN}<polyline points="{"1,1 " * 101}"/></svg>')
+
+
 def test_compressed_svg_is_refused() -> None:
     data = gzip.compress(f"{SVG_OPEN}</svg>".encode())
     with pytest.raises(ShapeError, match=r"\.svgz\) is not supported"):
@@ -136,6 +184,8 @@ def test_compressed_svg_is_refused() -> None:
         ('<path d="L 0 0"/>', r"<path>: bad path data: Path must start with a moveto"),
         ('<path d="M 0 0 A 1 1 0 2 1 3 3"/>', r"<path>: bad path data"),
         ('<path d="M 0 0 L 1e999 0"/>', r"<path>: path data has a number too large"),
+        ('<path d="M 1 1 A 1e300 1e300 0 1 1 5 5"/>', r"<path>: an arc .* radii too small or"),
+        ('<path d="M 1 1 A 1 1e-300 0 1 1 5 5"/>', r"<path>: an arc .* radii too small or"),
         ('<polygon points="1,2 3"/>', r"<polygon>: points has an odd count"),
         ('<polyline points="1,2 x"/>', r"<polyline>: points '1,2 x' is not a list of numbers"),
         ('<rect width="2" height="2" fill="url(#g)"/>', r"<rect>: fill 'url\(#g\)' .*gradient"),
