@@ -17,7 +17,7 @@ from .grid import Geometry
 from .images import Crosshair, bias_image, check_blur, target_image, trigger_image
 from .limits import SEED
 from .naive_model import require_consistent
-from .properties import word_levels
+from .properties import background_order, word_levels
 from .rules import BUILTIN_RULE_SETS, RuleSet
 from .target import TargetSpec, TextTarget, target_grid
 from .text import WordMisfitError
@@ -87,7 +87,8 @@ def render(settings: RenderSettings) -> Rendered:
         require_consistent(rules)
     specs = tuple(with_word_levels(spec, rules) for spec in settings.targets)
     try:
-        targets = tuple(target_grid(spec, geometry, rules.levels) for spec in specs)
+        order = background_order(rules)
+        targets = tuple(target_grid(spec, geometry, rules.levels, order) for spec in specs)
     except WordMisfitError as error:
         # Only here is the blur known: a suggested smaller square must stay >= it.
         raise WordMisfitError(error.misfit, settings.blur) from None

@@ -352,25 +352,30 @@ def classification(found: Properties) -> str:
     return ", ".join(words) if words else "neither ambiguous nor scrambling"
 
 
+def background_order(rules: RuleSet) -> tuple[int, ...]:
+    """The levels, best background first.
+
+    A background covers most of the grid, so the best is the level reached from
+    the most bias and trigger intensities (on a tie, the darkest): its pairs
+    spread the most greys at random over the bias and trigger images. For f3
+    that is a2, whose pairs use both biases and both triggers, where a1 or a3
+    would show as one solid grey (Section 2.4.1).
+    """
+
+    def spread(rank: int) -> int:
+        return len(sources(rules, "bias", rank)) + len(sources(rules, "trigger", rank))
+
+    return tuple(sorted(levels(rules), key=lambda rank: (-spread(rank), rank)))
+
+
 def word_levels(
     rules: RuleSet, level: int | None = None, background: int | None = None
 ) -> tuple[int, int]:
-    """(word, background) levels for text, filling in the ones not given.
-
-    A word's background covers most of the grid, so by default it is the level
-    reached from the most bias and trigger intensities (on a tie, the darkest):
-    its pairs spread the most greys at random over the bias and trigger images.
-    For f3 that is a2, whose pairs use both biases and both triggers, where a1
-    or a3 would show as one solid grey (Section 2.4.1). The word then takes the
-    lightest other level.
-    """
-
-    def spread(rank: int) -> tuple[int, int]:
-        count = len(sources(rules, "bias", rank)) + len(sources(rules, "trigger", rank))
-        return count, -rank
-
+    """(word, background) levels for text, filling in the ones not given: the best
+    background (:func:`background_order`) that is not the word's level, and the
+    lightest other level for the word."""
     if background is None:
-        background = max((r for r in levels(rules) if r != level), key=spread)
+        background = next(r for r in background_order(rules) if r != level)
     if level is None:
         level = max(r for r in levels(rules) if r != background)
     return level, background

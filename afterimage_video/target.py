@@ -10,16 +10,17 @@ Levels: a word is drawn at `level` (here by default the lightest, a_|A|) on
 `background` (here by default the darkest, a_1); the pipeline first fills in
 the levels not given for its rule set (:func:`properties.word_levels`). An
 SVG's fills and a bitmap's greys pick levels by their lightness (see
-:mod:`lightness`) on a background of a_1, unless `background` says otherwise
-(or, for an SVG, a background rectangle); an SVG's `level` draws every shape at
-that one level instead.
+:mod:`lightness`), on a background of a_1 for a bitmap and, for an SVG, of its
+background rectangle's level or else the best level none of its shapes takes
+(:func:`free_background`), unless `background` says otherwise; an SVG's `level`
+draws every shape at that one level instead.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -67,7 +68,7 @@ class SvgTarget:
     fit: int | None = None
     offset: Offset = NO_OFFSET
     level: int | None = None  # every shape at this level; a background rect then counts for nothing
-    background: int | None = None  # default: a background rectangle's level, else a_1
+    background: int | None = None  # default: a background rectangle's, else a free level
 
     @property
     def label(self) -> str:
@@ -152,7 +153,13 @@ def _text_layer(spec: TextTarget, geometry: Geometry, levels: int) -> Layer:
     return Layer(ranks=grid, drawn=coverage >= COVERAGE_THRESHOLD)
 
 
-def _svg_layer(spec: SvgTarget, geometry: Geometry, levels: int) -> Layer:
+def free_background(order: Sequence[int], used: set[int]) -> int:
+    """The first level of `order` that no shape takes, so that every shape shows; the first
+    of all if the shapes take every level."""
+    return next((level for level in order if level not in used), order[0])
+
+
+def _svg_layer(spec: SvgTarget, geometry: Geometry, levels: int, order: Sequence[int]) -> Layer:
     drawing = read_svg(spec.path)
     if not drawing.paints:
         message = (
@@ -160,19 +167,20 @@ def _svg_layer(spec: SvgTarget, geometry: Geometry, levels: int) -> Layer:
             " or the only shape is the background rectangle)"
         )
         raise FitError(message)
-    canvas = None
+    paints = [
+        (paint.outline, spec.level or nearest_level(paint.lightness, levels))
+        for paint in drawing.paints
+    ]
     if drawing.canvas is not None and spec.level is None:
-        canvas = nearest_level(drawing.canvas, levels)
-    background = _checked_level(spec.background, canvas or 1, levels, f"{spec.label}: background")
+        default = nearest_level(drawing.canvas, levels)
+    else:
+        default = free_background(order, {level for _, level in paints})
+    background = _checked_level(spec.background, default, levels, f"{spec.label}: background")
     if spec.level is not None:
         level = _checked_level(spec.level, 1, levels, f"{spec.label}:")
         if level == background:
             message = f"{spec.label}: the shapes and their background are both at level {level}"
             raise ShapeError(message)
-    paints = [
-        (paint.outline, spec.level or nearest_level(paint.lightness, levels))
-        for paint in drawing.paints
-    ]
     bounds = union_bounds(outline.bounds for outline, _ in paints)
     if bounds is None:
         message = f"{spec.label} draws nothing: its shapes have no outline"
@@ -205,38 +213,46 @@ def _grid_layer(spec: GridTarget, geometry: Geometry, levels: int) -> Layer:
     return grid_file_layer(spec.path, legend, geometry, levels, background, spec.offset)
 
 
-def _pattern_layer(spec: PatternTarget, geometry: Geometry, levels: int) -> Layer:
+def _pattern_layer(
+    spec: PatternTarget, geometry: Geometry, levels: int, order: Sequence[int]
+) -> Layer:
     default = (1,) if spec.kind == "solid" else (1, levels)
     cycle = default if spec.levels is None else spec.levels
     for level in cycle:
         _checked_level(level, 1, levels, f"{spec.label}:")
     ranks = pattern_ranks(spec.kind, geometry, spec.period, spec.direction, cycle)
     if spec.symbol is not None:
-        ranks = overlay(ranks, target_layer(spec.symbol, geometry, levels))
+        ranks = overlay(ranks, target_layer(spec.symbol, geometry, levels, order))
     return Layer(ranks=ranks, drawn=np.ones(geometry.shape, dtype=np.bool_))
 
 
-def target_layer(spec: TargetSpec, geometry: Geometry, levels: int) -> Layer:
-    """A target's ranks and drawn cells, shape (rows, columns)."""
+def target_layer(
+    spec: TargetSpec, geometry: Geometry, levels: int, order: Sequence[int] | None = None
+) -> Layer:
+    """A target's ranks and drawn cells, shape (rows, columns). `order` ranks the levels as
+    backgrounds, best first (:func:`properties.background_order`; default a_1, a_2, ...)."""
+    order = tuple(range(1, levels + 1)) if order is None else order
     if isinstance(spec, TextTarget):
         return _text_layer(spec, geometry, levels)
     if isinstance(spec, SvgTarget):
-        return _svg_layer(spec, geometry, levels)
+        return _svg_layer(spec, geometry, levels, order)
     if isinstance(spec, ImageTarget):
         return _image_layer(spec, geometry, levels)
     if isinstance(spec, GridTarget):
         return _grid_layer(spec, geometry, levels)
-    return _pattern_layer(spec, geometry, levels)
+    return _pattern_layer(spec, geometry, levels, order)
 
 
-def target_grid(spec: TargetSpec, geometry: Geometry, levels: int) -> Grid:
+def target_grid(
+    spec: TargetSpec, geometry: Geometry, levels: int, order: Sequence[int] | None = None
+) -> Grid:
     """The rank of every cell for one target, shape (rows, columns).
 
     A drawing or bitmap that comes out as one level everywhere would show
     nothing, so it is refused; a grid or pattern may be uniform on purpose
     (the paper's all-a1 and all-a2 test patterns).
     """
-    ranks = target_layer(spec, geometry, levels).ranks
+    ranks = target_layer(spec, geometry, levels, order).ranks
     only = uniform_level(ranks)
     if only is not None and isinstance(spec, SvgTarget | ImageTarget):
         what = "fills map" if isinstance(spec, SvgTarget) else "greys map"

@@ -14,6 +14,9 @@ from afterimage_video.fit import place_drawing
 from afterimage_video.grid import Geometry
 from afterimage_video.raster import Window, render_outline
 from afterimage_video.svg import parse_svg, parse_transform
+from afterimage_video.pipeline import RenderSettings, render
+from afterimage_video.properties import background_order
+from afterimage_video.rules import BUILTIN_RULE_SETS
 from afterimage_video.target import SvgTarget, target_grid, target_layer
 
 # Every golden grid below was worked out by hand from its drawing (one unit is one
@@ -109,10 +112,50 @@ def test_level_draws_every_shape_at_one_level(tmp_path: Path) -> None:
     np.testing.assert_array_equal(grid, expected)
 
 
-def test_a_black_logo_on_the_default_background_is_refused(tmp_path: Path) -> None:
+def test_a_black_logo_on_nothing_gets_the_level_it_does_not_use_as_background(
+    tmp_path: Path,
+) -> None:
     path = write_svg(tmp_path, '<circle cx="5" cy="5" r="4"/>')
+    grid = target_grid(SvgTarget(path), SMALL, 2)
+    assert set(np.unique(grid).tolist()) == {1, 2}
+    assert (grid == 1).sum() > 50 and (grid == 2).sum() > (grid == 1).sum()
+
+
+def test_a_black_and_white_logo_with_f3_lies_on_its_most_ambiguous_level(
+    tmp_path: Path,
+) -> None:
+    # Section 2.4.1: a1 and a3 show as solid greys in the bias and trigger images, a2
+    # spreads both biases and both triggers at random; the logo's background is a2.
+    path = write_svg(
+        tmp_path,
+        '<circle cx="5" cy="5" r="4"/><rect x="3" y="3" width="4" height="4" fill="#fff"/>',
+    )
+    rendered = render(RenderSettings(targets=(SvgTarget(path),), rules=BUILTIN_RULE_SETS["f3"]))
+    (grid,) = rendered.targets
+    assert background_order(BUILTIN_RULE_SETS["f3"])[0] == 2
+    counts = {level: int((grid == level).sum()) for level in (1, 2, 3)}
+    assert counts[2] > counts[1] > 0 and counts[3] > 0
+    assert grid[0, 0] == grid[-1, -1] == 2
+
+
+def test_a_drawing_that_takes_every_level_lies_on_the_best_background(tmp_path: Path) -> None:
+    path = write_svg(
+        tmp_path, '<rect width="4" height="4"/><rect x="6" width="4" height="4" fill="#fff"/>'
+    )
+    assert target_grid(SvgTarget(path), SMALL, 2, order=(2, 1))[0, 0] == 2
+    assert target_grid(SvgTarget(path), SMALL, 2, order=(1, 2))[0, 0] == 1
+
+
+def test_a_background_rectangle_and_a_given_background_come_before_the_free_level(
+    tmp_path: Path,
+) -> None:
+    black_canvas = write_svg(
+        tmp_path, '<rect width="20" height="16"/><circle cx="5" cy="5" r="4"/>'
+    )
     with pytest.raises(ShapeError, match=r"every cell is at level 1.*--background-level"):
-        target_grid(SvgTarget(path), SMALL, 2)
+        target_grid(SvgTarget(black_canvas), SMALL, 2)
+    circle = write_svg(tmp_path, '<circle cx="5" cy="5" r="4" fill="#fff"/>', "white.svg")
+    assert target_grid(SvgTarget(circle, background=1), SMALL, 2)[0, 0] == 1
 
 
 def test_a_black_logo_shows_on_a_light_background(tmp_path: Path) -> None:
