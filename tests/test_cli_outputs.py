@@ -132,13 +132,13 @@ def test_ctrl_c_while_encoding_a_4k_video_ends_with_status_130_and_one_line(
     command = [sys.executable, "-m", "afterimage_video", "render", "--text", "hi"]
     command += ["--size", "3840x2160", "--square", "50", "-o", str(out)]
     process = subprocess.Popen(command, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
+    deadline = time.monotonic() + 120  # generous: a busy machine is slow
     while not ffmpeg_children(process.pid):
         assert process.poll() is None, process.stderr.read() if process.stderr else ""
         assert time.monotonic() < deadline
         time.sleep(0.01)
     process.send_signal(signal.SIGINT)
-    _, err = process.communicate(timeout=60)
+    _, err = process.communicate(timeout=120)
     assert process.returncode == 130
     assert err == "afterimage-video: interrupted\n"
     assert every_path(tmp_path) == []

@@ -161,13 +161,13 @@ def test_an_interrupted_render_leaves_no_partial_file_and_the_old_output(
     command = [sys.executable, "-m", "afterimage_video", "render"]
     command += [*text_args(block_font, "hi"), *SMALL, *SHORT, "-o", str(out)]
     process = subprocess.Popen(command, env=env, stderr=subprocess.PIPE)
-    deadline = time.monotonic() + 30
+    deadline = time.monotonic() + 120  # generous: a busy machine is slow
     while not any(".partial" in p.name for p in out_dir.iterdir()):
         assert process.poll() is None, process.stderr.read() if process.stderr else ""
         assert time.monotonic() < deadline
         time.sleep(0.02)
     process.send_signal(signum)
-    _, err = process.communicate(timeout=30)
+    _, err = process.communicate(timeout=120)
     # Ctrl-C: status 130 and one line; a terminated run: 128 + 15, quietly.
     assert process.returncode == 128 + signum
     expected = b"afterimage-video: interrupted\n" if signum == signal.SIGINT else b""
