@@ -12,11 +12,11 @@ from shapes_helpers import DATA, SMALL, golden, write_svg
 from afterimage_video.errors import FitError, ShapeError
 from afterimage_video.fit import place_drawing
 from afterimage_video.grid import Geometry
-from afterimage_video.raster import Window, render_outline
-from afterimage_video.svg import parse_svg, parse_transform
 from afterimage_video.pipeline import RenderSettings, render
 from afterimage_video.properties import background_order
+from afterimage_video.raster import Window, render_outline
 from afterimage_video.rules import BUILTIN_RULE_SETS
+from afterimage_video.svg import parse_svg, parse_transform
 from afterimage_video.target import SvgTarget, target_grid, target_layer
 
 # Every golden grid below was worked out by hand from its drawing (one unit is one
