@@ -9,6 +9,10 @@ writes a TrueType font whose metrics are whole cells:
 - advance = ink width + 100, left side bearing 0, so a word is
   ``sum(advances) / 100 - 1`` cells wide.
 
+A character may also have a narrow alternate (``char n narrow``), one or more
+columns narrower; it goes into the font unencoded, as ``n.narrow``, for the
+text layout to use in a word that is too wide for the grid otherwise.
+
 The text renderer scales the font by its cap height, so at a cap height of 10
 cells one glyph cell lands on one grid cell.
 
@@ -68,6 +72,8 @@ BLANK = "."
 COMMENT = ";"
 HEADER = "char"
 SPACE_WORD = "space"
+NARROW = "narrow"
+"""The variant word of a narrow alternate's header, and its glyph name's suffix."""
 
 # .notdef (shown for characters the font lacks): a box the size of a capital.
 NOTDEF_ROWS = ("#####", "#####") + ("##.##",) * 6 + ("#####", "#####") + (".....",) * ROWS_BELOW
@@ -88,6 +94,19 @@ class GlyphSource:
     rows: tuple[str, ...]
     line: int
     """Line number (from 1) of the glyph's header, for error messages."""
+    variant: str | None = None
+    """None for the character's own glyph, NARROW for its narrow alternate."""
+
+    @property
+    def key(self) -> str:
+        """How the source names the glyph, after 'char': 'n' or 'n narrow'."""
+        return glyph_key(self.char, self.variant)
+
+    @property
+    def name(self) -> str:
+        """The glyph's name in the font: 'n', 'zero', 'n.narrow'."""
+        base = glyph_name(self.char)
+        return base if self.variant is None else f"{base}.{self.variant}"
 
     @property
     def columns(self) -> int:
@@ -97,6 +116,11 @@ class GlyphSource:
     def advance(self) -> int:
         """Advance width in font units: the ink width plus one empty cell."""
         return (self.columns + 1) * CELL
+
+
+def glyph_key(char: str, variant: str | None = None) -> str:
+    """The key of a glyph in a parsed source: the character, then ' narrow' for an alternate."""
+    return char if variant is None else f"{char} {variant}"
 
 
 def ink_cells(rows: Sequence[str]) -> frozenset[Point]:
@@ -116,13 +140,19 @@ def _fail(line: int, message: str) -> GlyphSourceError:
     return GlyphSourceError(f"line {line}: {message}")
 
 
-def _parse_header(number: int, line: str) -> str:
-    argument = line[len(HEADER) :].strip()
+def _parse_header(number: int, line: str) -> tuple[str, str | None]:
+    """The character and variant of a header: 'char n' -> ('n', None), 'char n narrow'."""
+    words = line[len(HEADER) :].split()
+    variant = words.pop() if len(words) == 2 and words[1] == NARROW else None
+    argument = words[0] if len(words) == 1 else ""
     if argument == SPACE_WORD:
-        return " "
-    if len(argument) == 1 and argument.isprintable() and not argument.isspace():
-        return argument
-    message = f"expected a header 'char X' (X one character, or 'space'), got {line!r}"
+        return " ", variant
+    if len(argument) == 1 and argument.isprintable():
+        return argument, variant
+    message = (
+        f"expected a header 'char X' or 'char X {NARROW}' (X one character, or 'space'),"
+        f" got {line!r}"
+    )
     raise _fail(number, message)
 
 
@@ -134,9 +164,12 @@ def _check_row(number: int, line: str) -> str:
     return line
 
 
-def _glyph_blocks(text: str) -> Iterator[tuple[int, str, list[tuple[int, str]]]]:
-    """Split the source into (header line, character, [(line, row)...]) blocks."""
-    block: tuple[int, str, list[tuple[int, str]]] | None = None
+Block = tuple[int, tuple[str, str | None], list[tuple[int, str]]]
+
+
+def _glyph_blocks(text: str) -> Iterator[Block]:
+    """Split the source into (header line, (character, variant), [(line, row)...]) blocks."""
+    block: Block | None = None
     for number, raw in enumerate(text.splitlines(), start=1):
         line = raw.rstrip()
         if not line or line.startswith(COMMENT):
@@ -153,8 +186,10 @@ def _glyph_blocks(text: str) -> Iterator[tuple[int, str, list[tuple[int, str]]]]
         yield block
 
 
-def _make_glyph(header: int, char: str, rows: list[tuple[int, str]]) -> GlyphSource:
-    name = repr(char)
+def _make_glyph(
+    header: int, char: str, variant: str | None, rows: list[tuple[int, str]]
+) -> GlyphSource:
+    name = repr(glyph_key(char, variant))
     if len(rows) != ROWS:
         message = (
             f"glyph {name} has {len(rows)} rows; every glyph needs {ROWS} "
@@ -172,21 +207,41 @@ def _make_glyph(header: int, char: str, rows: list[tuple[int, str]]) -> GlyphSou
     if has_ink and not (any(r[0] == INK for r in cells) and any(r[-1] == INK for r in cells)):
         message = f"glyph {name} has an empty first or last column; remove it"
         raise _fail(header, message)
-    return GlyphSource(char=char, rows=cells, line=header)
+    return GlyphSource(char=char, rows=cells, line=header, variant=variant)
+
+
+def _check_alternates(glyphs: dict[str, GlyphSource]) -> None:
+    """A narrow alternate needs its character's own glyph, and must be narrower than it."""
+    for glyph in glyphs.values():
+        if glyph.variant is None:
+            continue
+        regular = glyphs.get(glyph.char)
+        if regular is None:
+            message = f"narrow alternate {glyph.key!r} has no glyph {glyph.char!r} to stand for"
+            raise _fail(glyph.line, message)
+        if glyph.columns >= regular.columns:
+            message = (
+                f"narrow alternate {glyph.key!r} is {glyph.columns} cells wide, not narrower"
+                f" than {glyph.char!r} ({regular.columns} cells, line {regular.line})"
+            )
+            raise _fail(glyph.line, message)
 
 
 def parse_glyph_source(text: str) -> dict[str, GlyphSource]:
-    """Glyphs of the source by character, in source order.
+    """Glyphs of the source by key ('n', or 'n narrow' for an alternate), in source order.
 
     Raises GlyphSourceError, naming the line, for a malformed header, an
-    unknown cell character, ragged rows, a wrong row count or a duplicate.
+    unknown cell character, ragged rows, a wrong row count, a duplicate, or a
+    narrow alternate without its character's glyph or no narrower than it.
     """
     glyphs: dict[str, GlyphSource] = {}
-    for header, char, rows in _glyph_blocks(text):
-        if char in glyphs:
-            first = glyphs[char].line
-            raise _fail(header, f"duplicate glyph {char!r} (first defined on line {first})")
-        glyphs[char] = _make_glyph(header, char, rows)
+    for header, (char, variant), rows in _glyph_blocks(text):
+        key = glyph_key(char, variant)
+        if key in glyphs:
+            first = glyphs[key].line
+            raise _fail(header, f"duplicate glyph {key!r} (first defined on line {first})")
+        glyphs[key] = _make_glyph(header, char, variant, rows)
+    _check_alternates(glyphs)
     return glyphs
 
 
@@ -320,17 +375,19 @@ def _os2_values() -> dict[str, int]:
 def build_font(source_text: str) -> bytes:
     """The TTF built from a glyph source, byte-identical for identical input."""
     glyphs = parse_glyph_source(source_text)
-    ordered = sorted(glyphs.values(), key=lambda g: ord(g.char))
-    names = [".notdef", *(glyph_name(g.char) for g in ordered)]
+    # Alternates come after every encoded glyph, so those keep their glyph ids.
+    ordered = sorted(glyphs.values(), key=lambda g: (g.variant is not None, ord(g.char)))
+    encoded = [g for g in ordered if g.variant is None]
+    names = [".notdef", *(g.name for g in ordered)]
     outlines = {".notdef": _draw_glyph(ink_cells(NOTDEF_ROWS))}
-    outlines |= {glyph_name(g.char): _draw_glyph(ink_cells(g.rows)) for g in ordered}
+    outlines |= {g.name: _draw_glyph(ink_cells(g.rows)) for g in ordered}
     metrics = {".notdef": ((len(NOTDEF_ROWS[0]) + 1) * CELL, 0)}
-    metrics |= {glyph_name(g.char): (g.advance, 0) for g in ordered}
+    metrics |= {g.name: (g.advance, 0) for g in ordered}
 
     fb = FontBuilder(unitsPerEm=UNITS_PER_EM, isTTF=True)
     fb.updateHead(created=TIMESTAMP, modified=TIMESTAMP, fontRevision=float(VERSION))
     fb.setupGlyphOrder(names)
-    fb.setupCharacterMap({ord(g.char): glyph_name(g.char) for g in ordered})
+    fb.setupCharacterMap({ord(g.char): g.name for g in encoded})
     fb.setupGlyf(outlines)
     fb.setupHorizontalMetrics(metrics)
     fb.setupHorizontalHeader(ascent=ASCENDER, descent=DESCENDER, lineGap=LINE_GAP)
