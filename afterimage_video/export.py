@@ -130,7 +130,9 @@ def _outputs_named(
 
 
 def export(settings: RenderSettings, request: VideoRequest) -> tuple[str, ...]:
-    """Render and write everything asked for; returns notes for the user (rounding, merges).
+    """Render and write everything asked for; returns notes for the user.
+
+    The notes tell of letters drawn narrow, durations rounded, colours merged.
 
     Everything that can fail before writing is done first: checks, rendering
     and encoding (into memory). Only then are folders made and files written.
@@ -148,7 +150,7 @@ def export(settings: RenderSettings, request: VideoRequest) -> tuple[str, ...]:
     rendered = render(settings)
     check_distinct(_outputs_named(request, rendered, fmt))
     planned = plan(timing, len(rendered.trigger_images))
-    notes = list(planned.notes)
+    notes = [*rendered.notes, *planned.notes]
     outputs: dict[Path, Writer] = {}
     if request.stills is not None:
         outputs.update(still_writers(request.stills, rendered.stills()))

@@ -23,6 +23,7 @@ class Layer:
 
     ranks: Grid
     drawn: Mask
+    notes: tuple[str, ...] = ()  # what the user should know: letters of a word drawn narrow
 
 
 def uniform_level(ranks: Grid) -> int | None:

@@ -19,7 +19,7 @@ from .limits import SEED
 from .naive_model import require_consistent
 from .properties import word_levels
 from .rules import BUILTIN_RULE_SETS, RuleSet
-from .target import TargetSpec, TextTarget, target_grid
+from .target import TargetSpec, TextTarget, checked_layer
 from .text import WordMisfitError
 
 Grid = np.ndarray[Any, np.dtype[np.int64]]
@@ -60,6 +60,7 @@ class Rendered:
     bias_image: RGB
     trigger_images: tuple[RGB, ...]
     target_images: tuple[RGB, ...]
+    notes: tuple[str, ...] = ()  # for the user: the letters of a word drawn narrow to fit
 
     def stills(self) -> dict[str, RGB]:
         """The still images by file name: bias.png, trigger-K.png, target-K.png."""
@@ -87,10 +88,11 @@ def render(settings: RenderSettings) -> Rendered:
         require_consistent(rules)
     specs = tuple(with_word_levels(spec, rules) for spec in settings.targets)
     try:
-        targets = tuple(target_grid(spec, geometry, rules.levels) for spec in specs)
+        layers = tuple(checked_layer(spec, geometry, rules.levels) for spec in specs)
     except WordMisfitError as error:
         # Only here is the blur known: a suggested smaller square must stay >= it.
         raise WordMisfitError(error.misfit, settings.blur) from None
+    targets = tuple(layer.ranks for layer in layers)
     encoded = encode_sequence(targets, rules, settings.seed)
     return Rendered(
         settings=settings,
@@ -102,4 +104,5 @@ def render(settings: RenderSettings) -> Rendered:
             trigger_image(t, geometry, settings.blur, settings.crosshair) for t in encoded.triggers
         ),
         target_images=tuple(target_image(t, rules.levels, geometry) for t in targets),
+        notes=tuple(note for layer in layers for note in layer.notes),
     )

@@ -36,7 +36,7 @@ from .lightness import nearest_level
 from .patterns import DIRECTIONS, PATTERNS, overlay, pattern_ranks
 from .raster import paint_cells, union_bounds
 from .svg import read_svg
-from .text import DEFAULT_LETTER_HEIGHT, word_coverage
+from .text import DEFAULT_LETTER_HEIGHT, grid_font_path, layout_coverage, layout_word
 
 Coverage = np.ndarray[Any, np.dtype[np.float64]]
 
@@ -144,12 +144,16 @@ def _text_layer(spec: TextTarget, geometry: Geometry, levels: int) -> Layer:
     if level == background:
         message = f"{spec.label}: the word and its background are both at level {level}"
         raise ShapeError(message)
-    coverage = word_coverage(spec.word, geometry, spec.font, spec.letter_height, spec.offset)
+    font = spec.font if spec.font is not None else grid_font_path()
+    layout = layout_word(spec.word, geometry, font, spec.letter_height, spec.offset)
+    coverage = layout_coverage(layout, geometry, font)
     grid = coverage_to_ranks(coverage, level, background)
     if not np.any(grid == level):
         message = f"{spec.label} covers no cell at this square size; use a larger letter height"
         raise ShapeError(message)
-    return Layer(ranks=grid, drawn=coverage >= COVERAGE_THRESHOLD)
+    note = layout.note(spec.word)
+    notes = () if note is None else (note,)
+    return Layer(ranks=grid, drawn=coverage >= COVERAGE_THRESHOLD, notes=notes)
 
 
 def _svg_layer(spec: SvgTarget, geometry: Geometry, levels: int) -> Layer:
@@ -211,9 +215,11 @@ def _pattern_layer(spec: PatternTarget, geometry: Geometry, levels: int) -> Laye
     for level in cycle:
         _checked_level(level, 1, levels, f"{spec.label}:")
     ranks = pattern_ranks(spec.kind, geometry, spec.period, spec.direction, cycle)
+    notes: tuple[str, ...] = ()
     if spec.symbol is not None:
-        ranks = overlay(ranks, target_layer(spec.symbol, geometry, levels))
-    return Layer(ranks=ranks, drawn=np.ones(geometry.shape, dtype=np.bool_))
+        symbol = target_layer(spec.symbol, geometry, levels)
+        ranks, notes = overlay(ranks, symbol), symbol.notes
+    return Layer(ranks=ranks, drawn=np.ones(geometry.shape, dtype=np.bool_), notes=notes)
 
 
 def target_layer(spec: TargetSpec, geometry: Geometry, levels: int) -> Layer:
@@ -230,13 +236,19 @@ def target_layer(spec: TargetSpec, geometry: Geometry, levels: int) -> Layer:
 
 
 def target_grid(spec: TargetSpec, geometry: Geometry, levels: int) -> Grid:
-    """The rank of every cell for one target, shape (rows, columns).
+    """The rank of every cell for one target, shape (rows, columns)."""
+    return checked_layer(spec, geometry, levels).ranks
+
+
+def checked_layer(spec: TargetSpec, geometry: Geometry, levels: int) -> Layer:
+    """A target's layer, refused if it would show nothing.
 
     A drawing or bitmap that comes out as one level everywhere would show
     nothing, so it is refused; a grid or pattern may be uniform on purpose
     (the paper's all-a1 and all-a2 test patterns).
     """
-    ranks = target_layer(spec, geometry, levels).ranks
+    layer = target_layer(spec, geometry, levels)
+    ranks = layer.ranks
     only = uniform_level(ranks)
     if only is not None and isinstance(spec, SvgTarget | ImageTarget):
         what = "fills map" if isinstance(spec, SvgTarget) else "greys map"
@@ -246,7 +258,7 @@ def target_grid(spec: TargetSpec, geometry: Geometry, levels: int) -> Grid:
             " or 'background' in a preset) or lighter or darker colours"
         )
         raise ShapeError(message)
-    return ranks
+    return layer
 
 
 # ---------------------------------------------------------------- preset tables

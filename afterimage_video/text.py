@@ -5,13 +5,18 @@ font's capital height spans ``letter_height`` cells, centred on the grid corner
 at the crosshair, rasterised at ``SUPERSAMPLING`` pixels a cell and averaged
 per cell. With the project's grid font at its natural size (cap height 10
 cells) every glyph cell lands exactly on one grid cell, so coverage is 0 or 1.
-A word larger than the grid is refused, naming the largest square at which it
-would fit: the letter height is in cells, so a smaller square makes room.
+A word wider than the grid in its regular glyphs gets narrow alternates (a
+font's ``X.narrow`` glyphs, unencoded; the grid font has one for every letter
+and digit wider than 4 cells) in place of as few of its letters as make it fit,
+and a note says so. A word that does not fit even with every letter narrow is
+refused, naming the largest square at which it would fit: the letter height is
+in cells, so a smaller square makes room.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
@@ -32,17 +37,43 @@ from .limits import letter_height_problem
 SUPERSAMPLING = 8
 DEFAULT_LETTER_HEIGHT = 10.0
 GRID_FONT_FILE = "AfterimageGrid.ttf"
+NARROW_SUFFIX = ".narrow"
+
+# Which letters go narrow first when several save the same width: the grid
+# font's alternates ranked by the share of their ink in strokes 2 cells thick,
+# most first (f, s, E, T, 3 ... keep every stroke 2 thick; m and w have two
+# 1-cell sides), so that a word gets as few thin strokes as it can: Section 3.1
+# of the paper found 1-cell lines hard to read in the afterimage. Characters not
+# listed come after these; equal letters go left to right. Any other font with
+# X.narrow glyphs is narrowed in the same order.
+NARROWING_ORDER = "357ACDEFGKLTYZfrsz2JvxaeVXPSg69bdpqBQ84NokyOhR0MnuHUWmw"
+
+Run = tuple[tuple[str, float], ...]
+Box = tuple[float, float, float, float]
 
 
 @dataclass(frozen=True)
 class Layout:
     """A word placed on the grid: the glyphs' offsets in font units and the scale."""
 
-    glyphs: tuple[tuple[str, float], ...]  # (glyph name, x offset in font units)
+    glyphs: Run  # (glyph name, x offset in font units)
     cells_per_unit: float
     left_cell: int
     top_cell: int
-    bounds: tuple[float, float, float, float]  # ink box in font units: xmin, ymin, xmax, ymax
+    bounds: Box  # ink box in font units: xmin, ymin, xmax, ymax
+    narrowed: tuple[int, ...] = ()  # positions in the word of the letters drawn narrow
+    regular_columns: int = 0  # the columns the word takes in its regular glyphs
+
+    def note(self, word: str) -> str | None:
+        """What the user is told when letters were narrowed to fit the word; None if none."""
+        if not self.narrowed:
+            return None
+        letters = ", ".join(word[i] for i in self.narrowed)
+        count = len(self.narrowed)
+        return (
+            f"text {word!r}: {count} {'letter' if count == 1 else 'letters'} ({letters}) drawn"
+            f" narrow to fit the grid; in regular letters it needs {self.regular_columns} columns"
+        )
 
 
 @dataclass(frozen=True)
@@ -55,17 +86,12 @@ class Misfit:
     letter_height: float
     geometry: Geometry
     offset: Offset
+    narrow: bool = False  # whether `columns` counts the word with its letters narrow
 
     def fits(self, square: int) -> bool:
         """Whether the word fits, centred and moved by the offset, at this square size."""
         geometry = Geometry(self.geometry.width, self.geometry.height, square)
-        if self.columns > geometry.columns or self.rows > geometry.rows:
-            return False
-        try:
-            box_origin(self.columns, self.rows, geometry, self.offset, self.word)
-        except FitError:
-            return False
-        return True
+        return box_fits(self.columns, self.rows, geometry, self.offset)
 
     def largest_square(self) -> int | None:
         """The largest square below the present one at which the word fits; None if none does.
@@ -78,10 +104,11 @@ class Misfit:
     def message(self, blur: int = 1) -> str:
         """The error, with the largest --square that fits; it must stay >= the blur (m >= n)."""
         g = self.geometry
+        narrow = " even with narrow letters" if self.narrow else ""
         problem = (
             f"text {self.word!r} needs {self.columns} x {self.rows} cells (columns x rows) at"
-            f" letter height {self.letter_height:g}, but the grid has {g.columns} x {g.rows}"
-            f" ({g.width}x{g.height} px at square {g.square})"
+            f" letter height {self.letter_height:g}{narrow}, but the grid has"
+            f" {g.columns} x {g.rows} ({g.width}x{g.height} px at square {g.square})"
         )
         square = self.largest_square()
         if square is None:
@@ -92,6 +119,17 @@ class Misfit:
         if square < blur:
             advice += f" with --blur {square} or less (the blur is at most the square)"
         return f"{problem}: use {advice}, a shorter word or a smaller --letter-height"
+
+
+def box_fits(columns: int, rows: int, geometry: Geometry, offset: Offset) -> bool:
+    """Whether a box of cells, centred and moved by the offset, lies inside the grid."""
+    if columns > geometry.columns or rows > geometry.rows:
+        return False
+    try:
+        box_origin(columns, rows, geometry, offset, "")
+    except FitError:
+        return False
+    return True
 
 
 class WordMisfitError(FitError):
@@ -134,25 +172,94 @@ def cap_height(font: TTFont, path: Path) -> float:
     return float(font["head"].unitsPerEm) * 0.7
 
 
-def glyph_run(word: str, font: TTFont, path: Path) -> tuple[tuple[str, float], ...]:
-    """Glyph names with their pen positions along the baseline, in font units."""
+def glyph_names(word: str, font: TTFont, path: Path) -> tuple[str, ...]:
+    """The font's glyph for every character of the word, by the character map."""
     cmap = font.getBestCmap() or {}
-    metrics = font["hmtx"].metrics
-    x = 0.0
-    run: list[tuple[str, float]] = []
+    names = []
     for character in word:
         name = cmap.get(ord(character))
         if name is None:
             message = f"{path}: the font has no glyph for {character!r} (in {word!r})"
             raise FontError(message)
+        names.append(name)
+    return tuple(names)
+
+
+def glyph_run(names: tuple[str, ...], font: TTFont) -> Run:
+    """Glyph names with their pen positions along the baseline, in font units."""
+    metrics = font["hmtx"].metrics
+    x = 0.0
+    run: list[tuple[str, float]] = []
+    for name in names:
         run.append((name, x))
         x += metrics[name][0]
     return tuple(run)
 
 
-def _draw_run(run: tuple[tuple[str, float], ...], glyph_set: Any, pen: Any) -> None:
+def _rank(character: str) -> int:
+    found = NARROWING_ORDER.find(character)
+    return len(NARROWING_ORDER) if found < 0 else found
+
+
+def narrowing_order(word: str, names: tuple[str, ...], font: TTFont) -> tuple[int, ...]:
+    """Positions of the letters that have a narrower alternate, in the order they go narrow.
+
+    The greatest saving goes first (m and w save two columns), so the fewest
+    letters change; equal savings go by NARROWING_ORDER, then left to right.
+    """
+    metrics = font["hmtx"].metrics
+    savings = {}
+    for i, name in enumerate(names):
+        narrow = name + NARROW_SUFFIX
+        if narrow in metrics and metrics[narrow][0] < metrics[name][0]:
+            savings[i] = metrics[name][0] - metrics[narrow][0]
+    return tuple(sorted(savings, key=lambda i: (-savings[i], _rank(word[i]), i)))
+
+
+def narrowed(names: tuple[str, ...], positions: tuple[int, ...]) -> tuple[str, ...]:
+    """The names with the narrow alternate at the given positions."""
+    return tuple(n + NARROW_SUFFIX if i in positions else n for i, n in enumerate(names))
+
+
+def _draw_run(run: Run, glyph_set: Any, pen: Any) -> None:
     for name, x in run:
         glyph_set[name].draw(TransformPen(pen, (1, 0, 0, 1, x, 0)))
+
+
+@dataclass
+class _InkBoxes:
+    """Each glyph's ink box, measured once, so that trying many runs stays cheap."""
+
+    glyph_set: Any
+    boxes: dict[str, Box | None]
+
+    def glyph(self, name: str) -> Box | None:
+        if name not in self.boxes:
+            pen = BoundsPen(self.glyph_set)
+            self.glyph_set[name].draw(pen)
+            self.boxes[name] = pen.bounds
+        return self.boxes[name]
+
+    def run(self, run: Run) -> Box | None:
+        """The ink box of a whole run; None when it draws no ink (spaces only)."""
+        placed = [
+            (box[0] + x, box[1], box[2] + x, box[3])
+            for name, x in run
+            if (box := self.glyph(name)) is not None
+        ]
+        if not placed:
+            return None
+        xmins, ymins, xmaxs, ymaxs = zip(*placed, strict=True)
+        return min(xmins), min(ymins), max(xmaxs), max(ymaxs)
+
+
+def box_cells(bounds: Box, cells_per_unit: float) -> tuple[int, int]:
+    """Columns and rows of whole cells an ink box takes at this scale."""
+    xmin, ymin, xmax, ymax = bounds
+    # A hair of tolerance keeps exact grid-font widths (e.g. 22.0 cells) from rounding up.
+    width = math.ceil((xmax - xmin) * cells_per_unit - 1e-9)
+    height = math.ceil((ymax - ymin) * cells_per_unit - 1e-9)
+    return width, height
 
 
 def layout_word(
@@ -162,7 +269,12 @@ def layout_word(
     letter_height: float,
     offset: Offset = NO_OFFSET,
 ) -> Layout:
-    """Place a word centred on the crosshair, moved by `offset` cells; refuse one off the grid."""
+    """Place a word centred on the crosshair, moved by `offset` cells; refuse one off the grid.
+
+    A word that does not fit in its regular glyphs takes narrow alternates for
+    the first k letters of `narrowing_order`, with k as small as fits; if even
+    all of them do not fit, the error counts the word at its narrowest.
+    """
     if not word.strip():
         message = "text is empty; give a word with --text"
         raise FitError(message)
@@ -171,19 +283,30 @@ def layout_word(
         message = f"letter height {problem}"
         raise FitError(message)
     font = load_font(font_path)
-    run = glyph_run(word, font, font_path)
-    bounds_pen = BoundsPen(font.getGlyphSet())
-    _draw_run(run, font.getGlyphSet(), bounds_pen)
-    if bounds_pen.bounds is None:
+    names = glyph_names(word, font, font_path)
+    order = narrowing_order(word, names, font)
+    cells_per_unit = letter_height / cap_height(font, font_path)
+    boxes = _InkBoxes(font.getGlyphSet(), {})
+
+    def run_with(positions: tuple[int, ...]) -> Run:
+        return glyph_run(narrowed(names, positions), font)
+
+    def cells_with(positions: tuple[int, ...]) -> tuple[int, int]:
+        bounds = boxes.run(run_with(positions))
+        return (0, 0) if bounds is None else box_cells(bounds, cells_per_unit)
+
+    regular = boxes.run(run_with(()))
+    if regular is None:
         message = f"text {word!r} draws no ink in {font_path.name}"
         raise FitError(message)
-    xmin, ymin, xmax, ymax = bounds_pen.bounds
-    cells_per_unit = letter_height / cap_height(font, font_path)
-    # A hair of tolerance keeps exact grid-font widths (e.g. 22.0 cells) from rounding up.
-    width = math.ceil((xmax - xmin) * cells_per_unit - 1e-9)
-    height = math.ceil((ymax - ymin) * cells_per_unit - 1e-9)
+    fewest = fewest_narrow(cells_with, order, geometry, offset)
+    positions = order if fewest is None else fewest
+    run = run_with(positions)
+    bounds = boxes.run(run) or regular
+    width, height = box_cells(bounds, cells_per_unit)
     if width > geometry.columns or height > geometry.rows:
-        raise WordMisfitError(Misfit(word, width, height, letter_height, geometry, offset))
+        misfit = Misfit(word, width, height, letter_height, geometry, offset, bool(positions))
+        raise WordMisfitError(misfit)
     hint = "use a smaller --offset, a shorter word or a smaller --letter-height"
     left, top = box_origin(width, height, geometry, offset, f"text {word!r}", hint)
     return Layout(
@@ -191,7 +314,30 @@ def layout_word(
         cells_per_unit=cells_per_unit,
         left_cell=left,
         top_cell=top,
-        bounds=(xmin, ymin, xmax, ymax),
+        bounds=bounds,
+        narrowed=tuple(sorted(positions)),
+        regular_columns=box_cells(regular, cells_per_unit)[0],
+    )
+
+
+def fewest_narrow(
+    cells_with: Callable[[tuple[int, ...]], tuple[int, int]],
+    order: tuple[int, ...],
+    geometry: Geometry,
+    offset: Offset,
+) -> tuple[int, ...] | None:
+    """The shortest start of `order` whose letters, narrow, make the word fit; None if none.
+
+    `cells_with` gives the word's columns and rows with the letters at those
+    positions narrow. The narrowest form is tried first, so a word that does
+    not fit at all costs two measurements, not one for every letter.
+    """
+    if not box_fits(*cells_with(order), geometry, offset):
+        return None
+    return next(
+        order[:k]
+        for k in range(len(order) + 1)
+        if box_fits(*cells_with(order[:k]), geometry, offset)
     )
 
 
@@ -205,6 +351,13 @@ def word_coverage(
     """Fraction of every cell that the word's ink covers, shape (rows, columns)."""
     path = font_path if font_path is not None else grid_font_path()
     layout = layout_word(word, geometry, path, letter_height, offset)
+    return layout_coverage(layout, geometry, path)
+
+
+def layout_coverage(
+    layout: Layout, geometry: Geometry, path: Path
+) -> np.ndarray[Any, np.dtype[np.float64]]:
+    """Fraction of every cell that a laid-out word's ink covers, shape (rows, columns)."""
     font = load_font(path)
     glyph_set = font.getGlyphSet()
     pen = FreeTypePen(glyph_set)

@@ -9,6 +9,7 @@ import shutil
 import string
 import subprocess
 import sys
+from fractions import Fraction
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -27,6 +28,14 @@ from PIL import Image, ImageFilter
 from afterimage_video import fontbuild
 from afterimage_video.errors import InputError
 from afterimage_video.fontbuild import CELL, ROWS, ROWS_BELOW, GlyphSourceError
+from afterimage_video.grid import Geometry
+from afterimage_video.text import (
+    DEFAULT_LETTER_HEIGHT,
+    NARROWING_ORDER,
+    WordMisfitError,
+    grid_font_path,
+    layout_word,
+)
 
 REQUIRED = string.ascii_lowercase + string.ascii_uppercase + string.digits
 PUNCTUATION = " .,!?-':"
@@ -56,30 +65,41 @@ def glyphs() -> dict[str, fontbuild.GlyphSource]:
     return fontbuild.parse_glyph_source(source_text())
 
 
-def source_bitmap(char: str) -> Bitmap:
-    rows = glyphs()[char].rows
+# Source keys ('n narrow') and the characters of the narrow alternates.
+NARROW = [key for key, glyph in glyphs().items() if glyph.variant == fontbuild.NARROW]
+NARROW_CHARS = "".join(glyphs()[key].char for key in NARROW)
+
+
+def source_bitmap(key: str) -> Bitmap:
+    rows = glyphs()[key].rows
     return np.array([[cell == fontbuild.INK for cell in row] for row in rows], dtype=np.float64)
 
 
-def word_width_cells(text: str) -> int:
-    """Width of the ink of a word in cells: the advances less the last letter's spacing."""
-    cmap, hmtx = font().getBestCmap(), font()["hmtx"]
-    advances: int = sum(hmtx[cmap[ord(c)]][0] for c in text)
+def names_of(text: str) -> list[str]:
+    cmap = font().getBestCmap()
+    return [cmap[ord(c)] for c in text]
+
+
+def word_width_cells(text: str | list[str]) -> int:
+    """Width of the ink of a word (or glyph names) in cells: the advances less the last spacing."""
+    names = names_of(text) if isinstance(text, str) else text
+    hmtx = font()["hmtx"]
+    advances: int = sum(hmtx[name][0] for name in names)
     return advances // CELL - 1
 
 
-def render(text: str, px_per_cell: int) -> Bitmap:
-    """Coverage of `text` drawn with FreeType from the TTF, 13 cell rows tall, row 0 at the top."""
+def render(text: str | list[str], px_per_cell: int) -> Bitmap:
+    """Coverage of `text` (or glyph names) drawn with FreeType from the TTF, 13 cell rows tall."""
     tt = font()
-    glyph_set, cmap, hmtx = tt.getGlyphSet(), tt.getBestCmap(), tt["hmtx"]
+    names = names_of(text) if isinstance(text, str) else text
+    glyph_set, hmtx = tt.getGlyphSet(), tt["hmtx"]
     pen = FreeTypePen(glyph_set)
     x = 0
-    for char in text:
-        name = cmap[ord(char)]
+    for name in names:
         glyph_set[name].draw(TransformPen(pen, (1, 0, 0, 1, x, 0)))
         x += hmtx[name][0]
     scale = px_per_cell / CELL
-    width = word_width_cells(text) * px_per_cell
+    width = word_width_cells(names) * px_per_cell
     transform = (scale, 0, 0, scale, 0, ROWS_BELOW * px_per_cell)
     coverage: Bitmap = pen.array(width=width, height=ROWS * px_per_cell, transform=transform)
     return coverage
@@ -192,6 +212,44 @@ def test_a_word_renders_as_its_glyphs_with_one_empty_column_between() -> None:
     np.testing.assert_array_equal(render("lo", 1), np.hstack(pieces))
 
 
+# --- narrow alternates ----------------------------------------------------------
+
+
+def narrow_name(key: str) -> str:
+    return glyphs()[key].name
+
+
+def test_every_letter_and_digit_wider_than_4_cells_has_a_narrower_alternate() -> None:
+    wide = [c for c in REQUIRED if glyphs()[c].columns > 4]
+    assert [c for c in wide if f"{c} narrow" not in glyphs()] == []
+    for key in NARROW:
+        assert glyphs()[key].columns < glyphs()[glyphs()[key].char].columns, key
+    # Lowercase and digits lose one column, m and w two; capitals go to 4, 5 or 6 columns.
+    widths = {glyphs()[key].char: glyphs()[key].columns for key in NARROW}
+    small = [c for c in wide if c in string.ascii_lowercase + string.digits and c not in "mw"]
+    assert all(widths[c] == glyphs()[c].columns - 1 for c in small)
+    assert (widths["m"], widths["w"], widths["r"]) == (6, 6, 3)
+    assert all(widths[c] <= 6 for c in wide if c in string.ascii_uppercase)
+
+
+def test_narrow_alternates_are_unencoded_glyphs_after_the_encoded_ones() -> None:
+    order = font().getGlyphOrder()
+    names = [narrow_name(key) for key in NARROW]
+    assert all(name.endswith(".narrow") for name in names)
+    assert set(names) <= set(order)
+    assert not set(names) & set(font().getBestCmap().values())
+    first = min(order.index(name) for name in names)
+    assert first == len(font().getBestCmap()) + 1  # after .notdef and every encoded glyph
+
+
+@pytest.mark.parametrize("key", NARROW)
+def test_narrow_glyph_renders_as_its_source_bitmap_on_the_grid(key: str) -> None:
+    name = narrow_name(key)
+    advance, lsb = font()["hmtx"][name]
+    assert (advance, lsb) == ((glyphs()[key].columns + 1) * CELL, 0)
+    np.testing.assert_array_equal(render([name], 1), source_bitmap(key))
+
+
 @settings(max_examples=60, deadline=None)
 @given(st.lists(st.lists(st.booleans(), min_size=6, max_size=6), min_size=ROWS, max_size=ROWS))
 def test_any_cell_pattern_renders_exactly_as_drawn(cells: list[list[bool]]) -> None:
@@ -231,6 +289,33 @@ def test_strokes_are_mostly_two_cells_thick(char: str) -> None:
     assert thick_fraction(bitmap.T) >= 0.8, "vertical runs"
 
 
+def glyph_thickness(key: str) -> Fraction:
+    """The smaller of the thick fractions across and down: how much of the ink is 2 thick."""
+    bitmap = source_bitmap(key)
+    return min(Fraction(thick_fraction(bitmap)), Fraction(thick_fraction(bitmap.T)))
+
+
+@pytest.mark.parametrize("key", NARROW)
+def test_narrow_strokes_are_still_mostly_two_cells_thick(key: str) -> None:
+    # A narrow glyph gives up a column by making one stroke 1 cell thick (m and
+    # w: two short sides), so the regular bound of 0.8 is too strict for it; a
+    # letter of two 2-cell strokes with one of them thinned keeps about 3/4 of
+    # its ink in 2-cell runs, and at least half must be, in both directions, for
+    # the strokes to be "mostly two square units thick" (Section 3.1).
+    assert glyph_thickness(key) >= Fraction(1, 2)
+
+
+def test_most_narrow_glyphs_keep_the_regular_thickness() -> None:
+    regular = [key for key in NARROW if glyph_thickness(key) >= Fraction(4, 5)]
+    assert len(regular) >= 3 * len(NARROW) // 4
+
+
+def test_the_narrowing_order_ranks_the_alternates_by_their_thick_strokes() -> None:
+    # text.NARROWING_ORDER is written out by hand; it must follow the glyphs.
+    ranked = sorted(NARROW, key=lambda key: (-glyph_thickness(key), glyphs()[key].char))
+    assert "".join(glyphs()[key].char for key in ranked) == NARROWING_ORDER
+
+
 def test_most_letters_are_compact() -> None:
     widths = {c: glyphs()[c].columns for c in string.ascii_lowercase}
     assert (widths["i"], widths["l"]) == (2, 2)
@@ -261,10 +346,29 @@ def cell_distance(a: str, b: str) -> int:
     return int((first != second).sum())
 
 
+def glyph_distance(a: str, b: str) -> int:
+    """Cells in which two glyphs (source keys such as 'n' or 'n narrow') differ, left-aligned."""
+    first, second = source_bitmap(a), source_bitmap(b)
+    width = max(first.shape[1], second.shape[1])
+    first = np.pad(first, ((0, 0), (0, width - first.shape[1])))
+    second = np.pad(second, ((0, 0), (0, width - second.shape[1])))
+    return int((first != second).sum())
+
+
 def test_every_glyph_is_different() -> None:
     chars = [c for c in REQUIRED + PUNCTUATION.strip()]
     same = [(a, b) for a, b in itertools.combinations(chars, 2) if cell_distance(a, b) == 0]
     assert same == []
+
+
+def test_every_narrow_glyph_differs_from_every_other_glyph_in_3_cells() -> None:
+    keys = [key for key in glyphs() if key != " "]
+    close = [
+        (a, b, glyph_distance(a, b))
+        for a, b in itertools.product(NARROW, keys)
+        if glyphs()[a].char != glyphs()[b].char and glyph_distance(a, b) < 3
+    ]
+    assert close == []
 
 
 @pytest.mark.parametrize(
@@ -276,6 +380,19 @@ def test_every_glyph_is_different() -> None:
 )
 def test_easily_confused_glyphs_differ(a: str, b: str) -> None:
     assert cell_distance(a, b) >= 2
+
+
+@pytest.mark.parametrize(
+    ("a", "b"),
+    [
+        *[("O narrow", "0"), ("O narrow", "0 narrow"), ("D narrow", "0"), ("D narrow", "O narrow")],
+        *[("n narrow", "u narrow"), ("n narrow", "h narrow"), ("M narrow", "N narrow")],
+        *[("T narrow", "I"), ("L narrow", "l"), ("S narrow", "5 narrow"), ("Z narrow", "2 narrow")],
+        *[("B narrow", "8 narrow"), ("B narrow", "D narrow"), ("8 narrow", "S narrow")],
+    ],
+)
+def test_narrow_look_alikes_differ(a: str, b: str) -> None:
+    assert glyph_distance(a, b) >= 4
 
 
 # --- legibility by OCR -------------------------------------------------------------
@@ -297,6 +414,14 @@ OCR_WORDS = [
     *["Hello", "World", "hello!", "what?", "it's", "well-lit", "red.", "yes,", "note:"],
     *["0123456789", "2024"],
 ]
+# Words the text layout narrows to fit the paper's 32 columns; their glyphs
+# are those it picks (tests/test_narrow_words.py checks the picking).
+NARROWED_OCR_WORDS = [
+    *["window", "summer", "number", "always", "before", "orange", "garden", "second"],
+    *["across", "winter", "muffin", "rhythm", "monday", "medium", "market", "hammer"],
+    *["WORLD", "WATER", "MONEY", "WOMAN", "BROWN", "OCEAN", "DREAM", "KNOWN"],
+    *["FRIEND", "SCHOOL", "FLOWER", "PEOPLE", "SILVER", "PURPLE", "BRIDGE", "202458"],
+]
 
 
 def tesseract() -> str:
@@ -306,8 +431,17 @@ def tesseract() -> str:
     return found
 
 
+def paper_glyphs(word: str) -> list[str]:
+    """The glyphs the text layout draws the word in at 32 x 24 cells; regular if it does not fit."""
+    try:
+        layout = layout_word(word, Geometry(), grid_font_path(), DEFAULT_LETTER_HEIGHT)
+    except WordMisfitError:
+        return names_of(word)
+    return [name for name, _ in layout.glyphs]
+
+
 def ocr_image(word: str) -> Image.Image:
-    coverage = render(word, OCR_CELL_PX)
+    coverage = render(paper_glyphs(word), OCR_CELL_PX)
     margin = OCR_MARGIN_CELLS * OCR_CELL_PX
     padded = np.pad(coverage, margin)
     grey = np.round(255 * (1 - padded)).astype(np.uint8)
@@ -323,9 +457,16 @@ def read_word(image: Image.Image, workdir: Path) -> str:
     return result.stdout.strip()
 
 
-@pytest.mark.parametrize("word", OCR_WORDS)
+@pytest.mark.parametrize("word", OCR_WORDS + NARROWED_OCR_WORDS)
 def test_tesseract_reads_the_word(word: str, tmp_path: Path) -> None:
     assert read_word(ocr_image(word), tmp_path) == word
+
+
+@pytest.mark.parametrize("word", NARROWED_OCR_WORDS)
+def test_the_narrowed_words_are_drawn_narrow(word: str) -> None:
+    glyphs = paper_glyphs(word)
+    assert any(name.endswith(".narrow") for name in glyphs)
+    assert word_width_cells(glyphs) <= GRID_COLUMNS < word_width_cells(word)
 
 
 # --- errors in the glyph source -------------------------------------------------------
@@ -337,6 +478,7 @@ def glyph_block(char: str, rows: list[str]) -> str:
 
 BLANK_ROWS = ["..."] * (ROWS - 1)
 GOOD = glyph_block("a", ["###", *BLANK_ROWS])
+NARROW_A = glyph_block("a narrow", ["##", *["..."[:2]] * (ROWS - 1)])
 
 
 @pytest.mark.parametrize(
@@ -350,6 +492,11 @@ GOOD = glyph_block("a", ["###", *BLANK_ROWS])
         (glyph_block("bb", ["###", *BLANK_ROWS]), 1, "expected a header"),
         ("###\n" + GOOD, 1, "before the first"),
         (glyph_block("c", ["##.", *BLANK_ROWS]), 1, "empty first or last column"),
+        (glyph_block("a wide", ["###", *BLANK_ROWS]), 1, "or 'char X narrow'"),
+        (glyph_block("a narrow", ["###", *BLANK_ROWS]), 1, "no glyph 'a' to stand for"),
+        (GOOD + "\n" + glyph_block("a narrow", ["###", *BLANK_ROWS]), 15, "not narrower"),
+        (GOOD + "\n" + NARROW_A + "\n" + NARROW_A, 29, "duplicate glyph 'a narrow'"),
+        (GOOD + "\n" + glyph_block("a narrow", ["##", *BLANK_ROWS]), 17, "'a narrow' has 3"),
     ],
 )
 def test_source_errors_name_the_line(text: str, line: int, words: str) -> None:
@@ -366,3 +513,19 @@ def test_a_valid_source_parses() -> None:
     assert list(parsed) == ["a"]
     assert parsed["a"].line == 3
     assert parsed["a"].advance == 400
+
+
+def test_a_narrow_alternate_parses_and_builds_as_an_unencoded_glyph() -> None:
+    parsed = fontbuild.parse_glyph_source(GOOD + "\n" + NARROW_A)
+    assert list(parsed) == ["a", "a narrow"]
+    narrow = parsed["a narrow"]
+    assert (narrow.char, narrow.variant, narrow.name, narrow.advance) == (
+        "a",
+        "narrow",
+        "a.narrow",
+        300,
+    )
+    tt = TTFont(io.BytesIO(fontbuild.build_font(GOOD + "\n" + NARROW_A)))
+    assert tt.getGlyphOrder() == [".notdef", "a", "a.narrow"]
+    assert tt.getBestCmap() == {ord("a"): "a"}
+    assert tt["hmtx"]["a.narrow"] == (300, 0)

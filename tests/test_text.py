@@ -60,7 +60,8 @@ def test_a_word_that_does_not_fit_says_how_many_cells_it_needs_and_has() -> None
     with pytest.raises(FitError) as raised:
         target_grid(TextTarget("afterimage"), PAPER, 2)
     message = str(raised.value)
-    assert "'afterimage' needs 57 x 13 cells" in message
+    # Counted with every letter narrow: 57 columns in regular letters.
+    assert "'afterimage' needs 48 x 13 cells" in message and "even with narrow letters" in message
     assert "the grid has 32 x 24" in message
 
 

@@ -39,7 +39,9 @@ def renders(tmp_path: Path, *args: str) -> np.ndarray:
     return np.array(target)
 
 
-@pytest.mark.parametrize("word", ["window", "before", "around", "orange", "WORLD"])
+# Words too wide for 32 columns even with every letter narrow (elephant: 37, in
+# regular letters 43).
+@pytest.mark.parametrize("word", ["elephant", "mountain", "question", "birthday", "WINDOW"])
 def test_the_suggested_square_fits_the_word_and_is_the_largest_that_does(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, word: str
 ) -> None:
@@ -53,45 +55,47 @@ def test_the_suggested_square_fits_the_word_and_is_the_largest_that_does(
     needed = re.search(r"needs (\d+) x (\d+) cells", line)
     assert needed
     ink_columns = np.nonzero((target == target.max()).any(axis=0))[0]
-    assert ink_columns.max() - ink_columns.min() + 1 == int(needed[1]) > 32
+    # The narrowest form is counted; with more columns, fewer letters need to be narrow.
+    assert columns >= ink_columns.max() - ink_columns.min() + 1 >= int(needed[1]) > 32
     # One px more and the word does not fit: the suggestion is the largest square.
     with pytest.raises(FitError, match="needs"):
         target_grid(TextTarget(word), Geometry(800, 600, square + 1), 2)
 
 
-def test_window_fits_at_the_suggested_square(
+def test_a_long_word_fits_at_the_suggested_square(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
-    line = misfit_line(capsys, tmp_path, "--text", "window")
-    assert "text 'window' needs 38 x 10 cells (columns x rows) at letter height 10" in line
+    line = misfit_line(capsys, tmp_path, "--text", "elephant")
+    needs = "text 'elephant' needs 37 x 13 cells (columns x rows) at letter height 10"
+    assert needs + " even with narrow letters, but the grid has 32 x 24" in line
     square, _, _, _ = suggested(line)
-    # 800 px at m = 22 is ceil(400 / 22) = 19 columns a side: 38, just enough; m = 23 gives 36.
+    # 800 px at m = 22 is ceil(400 / 22) = 19 columns a side: 38, enough; m = 23 gives 36.
     assert square == 22
-    assert (renders(tmp_path, "--text", "window", "--square", "22") == 2).any()
+    assert (renders(tmp_path, "--text", "elephant", "--square", "22") == 2).any()
 
 
 def test_a_suggestion_below_the_blur_says_to_lower_the_blur_too(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
     size = ["--size", "400x300", "--blur", "20"]
-    line = misfit_line(capsys, tmp_path, "--text", "window", *size)
+    line = misfit_line(capsys, tmp_path, "--text", "elephant", *size)
     square, _, _, blur = suggested(line)
-    # 400 px needs m <= 11 for 38 columns, below the blur of 20 (Section 2.2: m >= n).
+    # 400 px needs m <= 11 for 37 columns, below the blur of 20 (Section 2.2: m >= n).
     assert (square, blur) == (11, 11)
-    renders(tmp_path, "--text", "window", "--size", "400x300", "--square", "11", "--blur", "11")
+    renders(tmp_path, "--text", "elephant", "--size", "400x300", "--square", "11", "--blur", "11")
 
 
 def test_the_suggestion_keeps_the_offset(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
-    line = misfit_line(capsys, tmp_path, "--text", "window", "--offset", "3,0")
+    line = misfit_line(capsys, tmp_path, "--text", "elephant", "--offset", "3,0")
     square, _, _, _ = suggested(line)
     assert square < 22  # three columns to the right need more room on that side
-    renders(tmp_path, "--text", "window", "--offset", "3,0", "--square", str(square))
+    renders(tmp_path, "--text", "elephant", "--offset", "3,0", "--square", str(square))
 
 
 def test_no_square_at_all_fits_says_so(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
-    args = ["--text", "window", "--size", "32x32", "--square", "16", "--blur", "1"]
+    args = ["--text", "elephant", "--size", "32x32", "--square", "16", "--blur", "1"]
     line = misfit_line(capsys, tmp_path, *args)
-    assert "needs 38 x 10 cells" in line and "even square 1 is too few cells" in line
+    assert "needs 37 x 13 cells" in line and "even square 1 is too few cells" in line
     assert "--square" not in line.split(":")[-1] and "a larger --size" in line

@@ -1,0 +1,172 @@
+"""Words too wide for the grid in regular glyphs: narrow alternates, as few as make them fit."""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from afterimage_video import fontbuild
+from afterimage_video.grid import Geometry
+from afterimage_video.text import (
+    DEFAULT_LETTER_HEIGHT,
+    NARROW_SUFFIX,
+    Layout,
+    WordMisfitError,
+    grid_font_path,
+    layout_word,
+    load_font,
+    word_coverage,
+)
+
+PAPER = Geometry(800, 600, 25)  # 32 x 24 cells
+SIX_LETTER_WORDS = [
+    *["window", "summer", "number", "always", "before", "orange", "garden", "second"],
+    *["across", "winter", "muffin", "rhythm", "mother", "father", "friend", "family"],
+    *["school", "flower", "animal", "people", "listen", "dinner", "bottle", "button"],
+    *["market", "nature", "doctor", "basket", "pocket", "forest", "island", "bridge"],
+    *["silver", "golden", "purple", "sunday", "monday", "wonder", "medium", "hammer"],
+]
+FIVE_LETTER_CAPITALS = [
+    *["WORLD", "WATER", "HELLO", "MONEY", "WOMAN", "HOUSE", "MUSIC", "NIGHT", "QUEEN"],
+    *["SMILE", "HAPPY", "GREEN", "BLACK", "WHITE", "BROWN", "MAGIC", "OCEAN", "DREAM"],
+    *["KNOWN", "ZEBRA"],
+]
+SIX_LETTER_CAPITALS = ["FRIEND", "SCHOOL", "FLOWER", "PEOPLE", "SILVER", "PURPLE", "BRIDGE"]
+# Too wide even narrow: two of m/w among wide letters, most 6-letter capitals with N, O, D.
+STILL_TOO_WIDE = {"mammal": 33, "wombat": 33, "WINDOW": 37, "ORANGE": 34, "WINTER": 33}
+
+
+def paper_layout(word: str, font: Path | None = None) -> Layout:
+    path = grid_font_path() if font is None else font
+    return layout_word(word, PAPER, path, DEFAULT_LETTER_HEIGHT)
+
+
+def ink_columns(word: str, font: Path | None = None) -> int:
+    columns = np.flatnonzero(word_coverage(word, PAPER, font).any(axis=0))
+    return int(columns[-1] - columns[0] + 1)
+
+
+@pytest.fixture(scope="module")
+def plain_font(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The grid font built without its narrow alternates."""
+    source = (grid_font_path().parent / fontbuild.SOURCE_NAME).read_text(encoding="utf-8")
+    kept, skipping = [], False
+    for line in source.splitlines():
+        if line.startswith(fontbuild.HEADER):
+            skipping = line.endswith(" " + fontbuild.NARROW)
+        if not skipping:
+            kept.append(line)
+    path = tmp_path_factory.mktemp("plain") / "plain.ttf"
+    path.write_bytes(fontbuild.build_font("\n".join(kept)))
+    return path
+
+
+@pytest.mark.parametrize("word", SIX_LETTER_WORDS + FIVE_LETTER_CAPITALS + SIX_LETTER_CAPITALS)
+def test_the_word_fits_the_papers_32_columns(word: str) -> None:
+    assert ink_columns(word) <= PAPER.columns
+
+
+def test_most_of_the_six_letter_words_need_narrow_letters() -> None:
+    narrowed = [word for word in SIX_LETTER_WORDS if paper_layout(word).narrowed]
+    assert len(narrowed) >= 25
+    assert {"window", "summer", "number", "always", "rhythm", "muffin"} <= set(narrowed)
+
+
+@pytest.mark.parametrize(("word", "columns"), STILL_TOO_WIDE.items())
+def test_a_word_too_wide_even_narrow_is_refused_counting_its_narrowest_form(
+    word: str, columns: int
+) -> None:
+    with pytest.raises(WordMisfitError) as raised:
+        paper_layout(word)
+    assert raised.value.misfit.columns == columns
+    assert f"needs {columns} x 10 cells (columns x rows) at letter height 10" in str(raised.value)
+    assert "even with narrow letters" in str(raised.value)
+
+
+def fits(word: str, names: list[str]) -> bool:
+    """Whether the grid font's glyphs fit 32 columns: advances less the last letter's spacing."""
+    metrics = load_font(grid_font_path())["hmtx"].metrics
+    return sum(metrics[name][0] for name in names) // fontbuild.CELL - 1 <= PAPER.columns
+
+
+def fewest_narrow_letters(word: str) -> int:
+    """By trying every set of letters: the fewest that, narrow, make the word fit."""
+    font = load_font(grid_font_path())
+    names = [font.getBestCmap()[ord(c)] for c in word]
+    narrowable = [i for i, name in enumerate(names) if name + NARROW_SUFFIX in font["hmtx"].metrics]
+    for count in range(len(narrowable) + 1):
+        for chosen in itertools.combinations(narrowable, count):
+            trial = [n + NARROW_SUFFIX if i in chosen else n for i, n in enumerate(names)]
+            if fits(word, trial):
+                return count
+    raise AssertionError(word)
+
+
+@pytest.mark.parametrize("word", SIX_LETTER_WORDS + FIVE_LETTER_CAPITALS + SIX_LETTER_CAPITALS)
+def test_the_fewest_letters_are_narrowed(word: str) -> None:
+    layout = paper_layout(word)
+    assert len(layout.narrowed) == fewest_narrow_letters(word)
+    drawn = [name for name, _ in layout.glyphs]
+    assert [i for i, name in enumerate(drawn) if name.endswith(NARROW_SUFFIX)] == list(
+        layout.narrowed
+    )
+
+
+@pytest.mark.parametrize(
+    ("word", "narrow"),
+    [
+        ("window", "wdow"),  # both w first (2 columns each), then d before o, by stroke
+        ("summer", "summer"),  # every letter, the only way to 32
+        ("number", "mber"),  # m first, then b, e and r keep 2-cell strokes better than n or u
+        ("across", "r"),  # one column: r and s keep every stroke 2 thick, and r ranks first
+        ("WORLD", "W"),
+        ("WATER", "T"),  # T and W save two columns each; T keeps its strokes 2 thick
+    ],
+)
+def test_the_narrowing_order(word: str, narrow: str) -> None:
+    layout = paper_layout(word)
+    assert "".join(word[i] for i in layout.narrowed) == narrow
+
+
+@pytest.mark.parametrize("word", ["hello", "light", "world", "yellow", "planet", "friend", "red"])
+def test_a_word_that_fits_in_regular_glyphs_is_unchanged(word: str, plain_font: Path) -> None:
+    assert paper_layout(word).narrowed == ()
+    assert word_coverage(word, PAPER).tobytes() == word_coverage(word, PAPER, plain_font).tobytes()
+
+
+def test_a_font_without_narrow_glyphs_refuses_the_word_as_before(plain_font: Path) -> None:
+    with pytest.raises(WordMisfitError) as raised:
+        paper_layout("window", plain_font)
+    message = str(raised.value)
+    assert "text 'window' needs 38 x 10 cells (columns x rows) at letter height 10, but" in message
+    assert "narrow" not in message and "use --square 22 " in message
+
+
+def test_the_largest_square_counts_the_narrowest_form() -> None:
+    with pytest.raises(WordMisfitError) as raised:
+        paper_layout("WINDOW")
+    # 37 columns fit at m = 22 (38 columns); at m = 23 there are 36.
+    assert raised.value.misfit.largest_square() == 22
+    # There, 38 columns need only 6 of the 7 columns narrowing can save: W, W and two more.
+    layout = layout_word("WINDOW", Geometry(800, 600, 22), grid_font_path(), 10.0)
+    assert len(layout.narrowed) == 4
+
+
+def test_an_offset_that_needs_room_narrows_more_letters() -> None:
+    plain = paper_layout("winter")
+    moved = layout_word("winter", PAPER, grid_font_path(), 10.0, (2, 0))
+    assert len(plain.narrowed) == 1 < len(moved.narrowed)
+
+
+def test_the_cli_notes_the_narrowed_letters(run_cli, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    status, _, err = run_cli("render", "--text", "window", "-o", tmp_path / "w.json")
+    assert status == 0
+    assert err.splitlines() == [
+        "afterimage-video: note: text 'window': 4 letters (w, d, o, w) drawn narrow to fit"
+        " the grid; in regular letters it needs 38 columns"
+    ]
+    status, _, err = run_cli("render", "--text", "hello", "-o", tmp_path / "h.json")
+    assert (status, err) == (0, "")
