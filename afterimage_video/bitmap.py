@@ -13,6 +13,7 @@ thresholds. Cells outside the image keep the background level; a cell is
 
 from __future__ import annotations
 
+import io
 import struct
 import warnings
 from collections.abc import Sequence
@@ -28,10 +29,13 @@ from .fit import Offset, place_drawing
 from .grid import Geometry
 from .layer import Floats, Layer
 from .lightness import level_lightness, nearest_levels, pixel_lightness, threshold_levels
+from .sourcefile import read_limited
 
 # The pixel count is what is limited (width x height), whatever the shape: at most
 # 4096 x 4096 pixels' worth, decoded and read in bands of rows (about 250 MB at most).
 MAX_PIXELS = 4096 * 4096
+# An uncompressed 16-bit RGBA image of MAX_PIXELS is 128 MiB; no image file needs more.
+MAX_IMAGE_BYTES = 256 * 1024 * 1024
 FORMATS = ("PNG", "JPEG", "GIF", "BMP", "TIFF", "WEBP")
 BAND_ROWS = 256
 
@@ -81,13 +85,14 @@ def _orientation(image: Image.Image) -> int:
 
 def read_picture(path: Path) -> Picture:
     """Open an image, refusing one whose pixel count is over MAX_PIXELS before decoding it."""
+    data = read_limited(path, MAX_IMAGE_BYTES, "image")
     try:
         with warnings.catch_warnings():
             # Pillow warns of damaged metadata (TIFF tags, EXIF) that it skips, in lines naming
             # its own source: the pixels decide, read or refused with the reason.
             warnings.simplefilter("ignore")
             warnings.simplefilter("error", Image.DecompressionBombWarning)
-            with Image.open(path, formats=FORMATS) as image:
+            with Image.open(io.BytesIO(data), formats=FORMATS) as image:
                 width, height = image.size
                 if width * height > MAX_PIXELS:
                     message = (
@@ -101,12 +106,6 @@ def read_picture(path: Path) -> Picture:
                 turned = _orientation(image) not in (0, 1)
                 upright = ImageOps.exif_transpose(image) if turned else image
                 return picture_from_image(upright, str(path))
-    except FileNotFoundError:
-        message = f"{path}: image file not found"
-        raise ShapeError(message) from None
-    except IsADirectoryError:
-        message = f"{path}: is a folder; give the image file itself"
-        raise ShapeError(message) from None
     except UnidentifiedImageError:
         message = f"{path}: not an image in one of the formats {', '.join(FORMATS)}"
         raise ShapeError(message) from None

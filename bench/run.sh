@@ -10,4 +10,8 @@ if [ ! -x .venv/bin/python ] || [ ../pyproject.toml -nt .venv/.installed ]; then
     .venv/bin/pip install --quiet -e .. 'moviepy==2.2.1' > .venv/install.log 2>&1
     touch .venv/.installed
 fi
+# Time the package as pip installs it, with its bytecode compiled and cached: a shell
+# that sets PYTHONDONTWRITEBYTECODE would otherwise recompile every module each run.
+unset PYTHONDONTWRITEBYTECODE
+.venv/bin/python -m compileall -q ../afterimage_video
 exec .venv/bin/python bench.py "$@"
