@@ -71,13 +71,30 @@ def check_distinct(named: Iterable[tuple[str, Path]]) -> None:
         seen[key] = (role, path)
 
 
-def _make_folders(directory: Path) -> list[Path]:
-    """Make the folder and any missing parents; returns those made here, outermost first."""
+def _missing_folders(directory: Path) -> tuple[Path, list[Path]]:
+    """The nearest existing folder (or file) of `directory` and its parents, and the
+    missing ones below it, innermost first."""
     missing: list[Path] = []
     folder = directory
     while not folder.exists() and folder != folder.parent:
         missing.append(folder)
         folder = folder.parent
+    return folder, missing
+
+
+def check_output_folder(directory: Path) -> None:
+    """Refuse a folder that cannot be made because a file stands at it or above it, before
+    any work is done (a batch would otherwise fail the same way once per output)."""
+    existing, _ = _missing_folders(directory)
+    if not existing.is_dir():
+        message = f"{existing}: is a file, not a folder; it cannot hold an output"
+        raise OutputError(message)
+
+
+def _make_folders(directory: Path) -> list[Path]:
+    """Make the folder and any missing parents; returns those made here, outermost first."""
+    check_output_folder(directory)
+    _, missing = _missing_folders(directory)
     made: list[Path] = []
     try:
         for folder in reversed(missing):
@@ -90,9 +107,6 @@ def _make_folders(directory: Path) -> list[Path]:
         _remove_empty(made)
         message = f"{directory}: cannot create output folder: {error.strerror}"
         raise OutputError(message) from None
-    if not directory.is_dir():  # a file stands where the folder should be
-        message = f"{directory}: is a file, not a folder; it cannot hold an output"
-        raise OutputError(message)
     if not os.access(directory, os.W_OK):
         _remove_empty(made)
         message = f"{directory}: output folder is not writable"

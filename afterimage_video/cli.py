@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from . import limits
-from .atomic import write_all
+from .atomic import check_output_folder, write_all
 from .errors import AfterimageError, InputError, RuleSetError
 from .export import FORMATS, export
 from .grid import parse_size, size_problem
@@ -128,6 +128,7 @@ def run_presets(args: argparse.Namespace) -> int:
     from .batch import export_presets  # only here: it brings in multiprocessing
 
     paths = [find_preset(name) for name in args.presets] or preset_files(packaged_presets_dir())
+    check_output_folder(args.out)
     outcomes = export_presets(paths, args.out, args.jobs, args.force, _progress)
     failed = [outcome for outcome in outcomes if outcome.status == "failed"]
     for outcome in failed:

@@ -158,3 +158,16 @@ def test_a_worker_that_dies_ends_no_batch(folder: Path) -> None:
     assert sorted(o.name for o in outcomes) == ["bad", "one", "two"]
     bad = next(o for o in outcomes if o.name == "bad")
     assert bad.status == "failed" and "BrokenProcessPool" in bad.detail
+
+
+def test_an_output_folder_under_a_file_is_one_error_before_any_work(
+    run_cli, tmp_path: Path
+) -> None:
+    blocker = tmp_path / "notes.txt"
+    blocker.write_text("kept")
+    status, _, err = run_cli("presets", "export", "--out", blocker / "videos")
+    assert status == 2
+    assert err.splitlines() == [
+        f"afterimage-video: error: {blocker}: is a file, not a folder; it cannot hold an output"
+    ]
+    assert blocker.read_text() == "kept"
