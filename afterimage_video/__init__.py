@@ -1,12 +1,55 @@
-"""afterimage-video: shapes seen only in the retinal afterimage (de Jong & van der Veer, 2022)."""
+"""afterimage-video: shapes seen only in the retinal afterimage (de Jong & van der Veer, 2022).
 
-from .encode import Encoded, encode_sequence
-from .errors import AfterimageError, FitError, FontError, InputError, RuleSetError, ShapeError
-from .grid import Geometry
-from .images import Crosshair, box_blur
-from .pipeline import Rendered, RenderSettings, render
-from .rules import BUILTIN_RULE_SETS, Pair, RuleSet, load_rule_set_file, resolve_rule_set
-from .target import TextTarget, target_grid
+The names below are imported when first used, not with the package: the command
+line starts from :mod:`afterimage_video.entry`, which must be able to catch a
+Ctrl-C while numpy, Pillow and fontTools are still loading.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .encode import Encoded, encode_sequence
+    from .errors import (
+        AfterimageError,
+        FitError,
+        FontError,
+        InputError,
+        RuleSetError,
+        ShapeError,
+    )
+    from .grid import Geometry
+    from .images import Crosshair, box_blur
+    from .pipeline import Rendered, RenderSettings, render
+    from .rules import BUILTIN_RULE_SETS, Pair, RuleSet, load_rule_set_file, resolve_rule_set
+    from .target import TextTarget, target_grid
+
+# Each public name and the module that defines it.
+_HOMES = {
+    "Encoded": "encode",
+    "encode_sequence": "encode",
+    "AfterimageError": "errors",
+    "FitError": "errors",
+    "FontError": "errors",
+    "InputError": "errors",
+    "RuleSetError": "errors",
+    "ShapeError": "errors",
+    "Geometry": "grid",
+    "Crosshair": "images",
+    "box_blur": "images",
+    "Rendered": "pipeline",
+    "RenderSettings": "pipeline",
+    "render": "pipeline",
+    "BUILTIN_RULE_SETS": "rules",
+    "Pair": "rules",
+    "RuleSet": "rules",
+    "load_rule_set_file": "rules",
+    "resolve_rule_set": "rules",
+    "TextTarget": "target",
+    "target_grid": "target",
+}
 
 __all__ = [
     "BUILTIN_RULE_SETS",
@@ -31,3 +74,11 @@ __all__ = [
     "resolve_rule_set",
     "target_grid",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    home = _HOMES.get(name)
+    if home is None:
+        message = f"module 'afterimage_video' has no attribute {name!r}"
+        raise AttributeError(message)
+    return getattr(importlib.import_module(f".{home}", __name__), name)

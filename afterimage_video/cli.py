@@ -17,6 +17,7 @@ from typing import Any, NoReturn
 
 from . import limits
 from .atomic import check_output_folder, write_all
+from .entry import PROG
 from .errors import AfterimageError, InputError, RuleSetError
 from .export import FORMATS, export
 from .grid import parse_size, size_problem
@@ -41,8 +42,6 @@ from .rules import BUILTIN_RULE_SETS, RuleSet, resolve_rule_set
 from .rules_report import list_text, report_document, report_text
 from .target_options import add_target_options, number_argument, sequence_targets
 from .timeline import ORDERS, parse_seconds, parse_seconds_list
-
-PROG = "afterimage-video"
 
 
 class Parser(argparse.ArgumentParser):
