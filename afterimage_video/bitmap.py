@@ -8,7 +8,8 @@ lightness (Rec. 709 luma of the stored sRGB values, see :mod:`lightness`),
 transparent pixels and the part of a cell outside the image counting as the
 background level's grey. The mean then picks a level: the nearest one, or by
 thresholds. Cells outside the image keep the background level; a cell is
-`drawn` where opaque pixels cover at least half of it.
+`drawn` where opaque pixels cover at least half of it. Unless given, the
+background level continues the picture's edge (:func:`picture_background`).
 """
 
 from __future__ import annotations
@@ -27,8 +28,14 @@ from PIL import ExifTags, Image, ImageOps, UnidentifiedImageError
 from .errors import ShapeError
 from .fit import Offset, place_drawing
 from .grid import Geometry
-from .layer import Floats, Layer
-from .lightness import level_lightness, nearest_levels, pixel_lightness, threshold_levels
+from .layer import Floats, Layer, Mask
+from .lightness import (
+    free_background,
+    level_lightness,
+    nearest_levels,
+    pixel_lightness,
+    threshold_levels,
+)
 from .sourcefile import read_limited
 
 # The pixel count is what is limited (width x height), whatever the shape: at most
@@ -128,16 +135,21 @@ def area_weights(first: int, scale: float, pixels: int, cells: int) -> Floats:
     return np.asarray(np.clip(overlap, 0.0, None), dtype=np.float64)
 
 
-def picture_layer(
-    picture: Picture,
-    geometry: Geometry,
-    levels: int,
-    background: int,
-    fit: int | None,
-    offset: Offset,
-    thresholds: Sequence[float] | None,
-) -> Layer:
-    """The picture's level per cell (see module doc)."""
+@dataclass(frozen=True)
+class PictureCells:
+    """A picture resampled to the cells by area average: per cell the share its opaque
+    pixels cover and their lightness times that share; `inside` where the picture's box
+    reaches."""
+
+    opaque: Floats
+    ink: Floats
+    inside: Mask
+
+
+def picture_cells(
+    picture: Picture, geometry: Geometry, fit: int | None, offset: Offset
+) -> PictureCells:
+    """The picture placed on the grid (see :mod:`fit`) and averaged over every cell."""
     height, width = picture.shape
     placement = place_drawing((0.0, 0.0, width, height), geometry, fit, offset, picture.name)
     rows, columns = geometry.shape
@@ -152,11 +164,51 @@ def picture_layer(
         weights = down[:, start:stop]
         opaque += weights @ alpha @ across.T
         ink += weights @ (alpha * lightness) @ across.T
-    mean = ink + (1.0 - opaque) * level_lightness(background, levels)
+    inside = (down.sum(axis=1)[:, None] > 0) & (across.sum(axis=1)[None, :] > 0)
+    return PictureCells(opaque=opaque, ink=ink, inside=inside)
+
+
+def cell_levels(
+    cells: PictureCells, levels: int, background: int, thresholds: Sequence[float] | None
+) -> Layer:
+    """The picture's level per cell (see module doc)."""
+    mean = cells.ink + (1.0 - cells.opaque) * level_lightness(background, levels)
     if thresholds is None:
         chosen = nearest_levels(mean, levels)
     else:
         chosen = threshold_levels(mean, thresholds)
-    inside = (down.sum(axis=1)[:, None] > 0) & (across.sum(axis=1)[None, :] > 0)
-    ranks = np.where(inside, chosen, background).astype(np.int64)
-    return Layer(ranks=ranks, drawn=opaque >= 0.5 - 1e-9)
+    ranks = np.where(cells.inside, chosen, background).astype(np.int64)
+    return Layer(ranks=ranks, drawn=_mostly_opaque(cells))
+
+
+def _mostly_opaque(cells: PictureCells) -> Mask:
+    return np.asarray(cells.opaque >= 0.5 - 1e-9)
+
+
+def box_edge(inside: Mask) -> Mask:
+    """The cells on the border of the picture's box."""
+    interior = np.zeros_like(inside)
+    interior[1:-1, 1:-1] = (
+        inside[1:-1, 1:-1]
+        & inside[:-2, 1:-1]
+        & inside[2:, 1:-1]
+        & inside[1:-1, :-2]
+        & inside[1:-1, 2:]
+    )
+    return np.asarray(inside & ~interior)
+
+
+def picture_background(
+    cells: PictureCells, levels: int, order: Sequence[int], thresholds: Sequence[float] | None
+) -> int:
+    """The default background: the grid continues the picture's edge, so that its box does
+    not show (a scan on white paper lies on white's level); a picture whose edge is mostly
+    transparent lies, like an SVG, on the best level its opaque cells do not take."""
+    ranks = cell_levels(cells, levels, order[0], thresholds).ranks
+    edge = box_edge(cells.inside)
+    opaque = _mostly_opaque(cells)
+    if 2 * int((edge & opaque).sum()) >= int(edge.sum()):
+        edge_levels = ranks[edge & opaque].tolist()
+        # The most common level of the edge; on a tie, the better background.
+        return max(order, key=lambda level: (edge_levels.count(level), -order.index(level)))
+    return free_background(order, set(np.unique(ranks[opaque]).tolist()))

@@ -58,3 +58,9 @@ def threshold_levels(lightness: Floats, thresholds: Sequence[float]) -> Grid:
     """Level 1 below the first threshold, level k + 1 from the k-th threshold on."""
     bounds = np.asarray(thresholds, dtype=np.float64)
     return (np.searchsorted(bounds, lightness, side="right") + 1).astype(np.int64)
+
+
+def free_background(order: Sequence[int], used: set[int]) -> int:
+    """The first level of `order` (best background first) that no shape takes, so that
+    every shape shows; the first of all if the shapes take every level."""
+    return next((level for level in order if level not in used), order[0])

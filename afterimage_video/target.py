@@ -10,9 +10,10 @@ Levels: a word is drawn at `level` (here by default the lightest, a_|A|) on
 `background` (here by default the darkest, a_1); the pipeline first fills in
 the levels not given for its rule set (:func:`properties.word_levels`). An
 SVG's fills and a bitmap's greys pick levels by their lightness (see
-:mod:`lightness`), on a background of a_1 for a bitmap and, for an SVG, of its
-background rectangle's level or else the best level none of its shapes takes
-(:func:`free_background`), unless `background` says otherwise; an SVG's `level`
+:mod:`lightness`). Unless `background` says otherwise, an SVG lies on its
+background rectangle's level or else on the best level none of its shapes
+takes (:func:`lightness.free_background`), a bitmap on the level its edge shows
+(:func:`bitmap.picture_background`), an ASCII grid on a_1. An SVG's `level`
 draws every shape at that one level instead.
 """
 
@@ -28,12 +29,12 @@ from typing import Any
 import numpy as np
 
 from .asciigrid import BACKGROUND, LegendValue, grid_file_layer
-from .bitmap import picture_layer, read_picture
+from .bitmap import cell_levels, picture_background, picture_cells, read_picture
 from .errors import FitError, ShapeError
 from .fit import NO_OFFSET, Offset, no_cell_hint, place_drawing
 from .grid import Geometry
 from .layer import Grid, Layer, uniform_level
-from .lightness import nearest_level
+from .lightness import free_background, nearest_level
 from .patterns import DIRECTIONS, PATTERNS, overlay, pattern_ranks
 from .raster import paint_cells, union_bounds
 from .svg import read_svg
@@ -83,7 +84,7 @@ class ImageTarget:
     fit: int | None = None
     offset: Offset = NO_OFFSET
     thresholds: tuple[float, ...] | None = None
-    background: int | None = None  # default: a_1
+    background: int | None = None  # default: the level its edge shows
 
     @property
     def label(self) -> str:
@@ -157,12 +158,6 @@ def _text_layer(spec: TextTarget, geometry: Geometry, levels: int) -> Layer:
     return Layer(ranks=grid, drawn=coverage >= COVERAGE_THRESHOLD, notes=notes)
 
 
-def free_background(order: Sequence[int], used: set[int]) -> int:
-    """The first level of `order` that no shape takes, so that every shape shows; the first
-    of all if the shapes take every level."""
-    return next((level for level in order if level not in used), order[0])
-
-
 def _svg_layer(spec: SvgTarget, geometry: Geometry, levels: int, order: Sequence[int]) -> Layer:
     drawing = read_svg(spec.path)
     if not drawing.paints:
@@ -197,18 +192,20 @@ def _svg_layer(spec: SvgTarget, geometry: Geometry, levels: int, order: Sequence
     return layer
 
 
-def _image_layer(spec: ImageTarget, geometry: Geometry, levels: int) -> Layer:
+def _image_layer(spec: ImageTarget, geometry: Geometry, levels: int, order: Sequence[int]) -> Layer:
     if spec.thresholds is not None and len(spec.thresholds) != levels - 1:
         message = (
             f"{spec.label}: {len(spec.thresholds)} thresholds given, but the rule set's"
             f" {levels} levels need {levels - 1}"
         )
         raise ShapeError(message)
-    background = _checked_level(spec.background, 1, levels, f"{spec.label}: background")
-    picture = read_picture(spec.path)
-    return picture_layer(
-        picture, geometry, levels, background, spec.fit, spec.offset, spec.thresholds
-    )
+    what = f"{spec.label}: background"
+    if spec.background is not None:  # checked before the image is read
+        _checked_level(spec.background, 1, levels, what)
+    cells = picture_cells(read_picture(spec.path), geometry, spec.fit, spec.offset)
+    default = picture_background(cells, levels, order, spec.thresholds)
+    background = _checked_level(spec.background, default, levels, what)
+    return cell_levels(cells, levels, background, spec.thresholds)
 
 
 def _grid_layer(spec: GridTarget, geometry: Geometry, levels: int) -> Layer:
@@ -243,7 +240,7 @@ def target_layer(
     if isinstance(spec, SvgTarget):
         return _svg_layer(spec, geometry, levels, order)
     if isinstance(spec, ImageTarget):
-        return _image_layer(spec, geometry, levels)
+        return _image_layer(spec, geometry, levels, order)
     if isinstance(spec, GridTarget):
         return _grid_layer(spec, geometry, levels)
     return _pattern_layer(spec, geometry, levels, order)

@@ -153,7 +153,7 @@ def test_area_weights_sum_to_the_covered_length() -> None:
 
 def test_image_fits_with_a_margin_by_default(tmp_path: Path) -> None:
     path = _save(tmp_path, np.full((30, 30), 255), "L")
-    layer = target_layer(ImageTarget(path), SMALL, 2)
+    layer = target_layer(ImageTarget(path, background=1), SMALL, 2)
     rows, columns = np.nonzero(layer.ranks == 2)
     assert (rows.min(), rows.max(), columns.min(), columns.max()) == (2, 13, 4, 15)
 
@@ -233,3 +233,48 @@ def test_reading_in_bands_of_rows_gives_what_one_band_gives(
     banded = target_layer(ImageTarget(path, background=2), SMALL, 3)
     np.testing.assert_array_equal(banded.ranks, whole.ranks)
     np.testing.assert_array_equal(banded.drawn, whole.drawn)
+
+
+def _disc(size: int, ink: tuple[int, int], paper: tuple[int, int]) -> np.ndarray:
+    """A grey-alpha image: a disc of `ink` on `paper`, (grey, alpha) each."""
+    y, x = np.mgrid[0:size, 0:size]
+    inside = (x - size / 2 + 0.5) ** 2 + (y - size / 2 + 0.5) ** 2 < (size / 3) ** 2
+    return np.where(inside[..., None], np.array(ink), np.array(paper))
+
+
+def test_a_scan_on_white_paper_lies_on_whites_level_so_its_box_does_not_show(
+    tmp_path: Path,
+) -> None:
+    path = _save(tmp_path, _disc(30, (0, 255), (255, 255)), "LA")
+    grid = target_grid(ImageTarget(path), SMALL, 2)
+    # Only the disc is a shape: every cell outside it, in the box or not, is at a2.
+    assert set(np.unique(grid).tolist()) == {1, 2}
+    rows, columns = np.nonzero(grid == 1)
+    assert rows.min() > 2 and columns.min() > 4  # well inside the picture's box
+    assert (grid[0] == 2).all() and (grid[:, 0] == 2).all()
+
+
+def test_a_logo_on_transparency_lies_on_the_best_level_it_does_not_take(
+    tmp_path: Path,
+) -> None:
+    black_logo = _save(tmp_path, _disc(30, (0, 255), (0, 0)), "LA", "black.png")
+    assert target_grid(ImageTarget(black_logo), SMALL, 2)[0, 0] == 2
+    assert target_grid(ImageTarget(black_logo), SMALL, 3, order=(2, 1, 3))[0, 0] == 2
+    white_logo = _save(tmp_path, _disc(30, (255, 255), (0, 0)), "LA", "white.png")
+    assert target_grid(ImageTarget(white_logo), SMALL, 2)[0, 0] == 1
+    grey_logo = _save(tmp_path, _disc(30, (128, 255), (0, 0)), "LA", "grey.png")
+    assert target_grid(ImageTarget(grey_logo), SMALL, 3, order=(2, 1, 3))[0, 0] == 1
+
+
+def test_an_edge_of_two_levels_equally_takes_the_better_background(tmp_path: Path) -> None:
+    halves = np.zeros((20, 20))
+    halves[:, 10:] = 255  # left half black, right half white: the edge is half each
+    path = _save(tmp_path, halves, "L")
+    assert target_grid(ImageTarget(path, fit=10), SMALL, 2, order=(2, 1))[0, 0] == 2
+    assert target_grid(ImageTarget(path, fit=10), SMALL, 2, order=(1, 2))[0, 0] == 1
+
+
+def test_a_given_background_comes_before_the_pictures_edge(tmp_path: Path) -> None:
+    path = _save(tmp_path, _disc(30, (0, 255), (255, 255)), "LA")
+    grid = target_grid(ImageTarget(path, background=1), SMALL, 2)
+    assert grid[0, 0] == 1 and (grid == 2).sum() > 0
