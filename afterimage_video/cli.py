@@ -45,11 +45,12 @@ from .timeline import ORDERS, parse_seconds, parse_seconds_list
 
 
 class Parser(argparse.ArgumentParser):
-    """argparse, but an error is one line starting with the program's name, subcommand or
-    not, and a pointer to the help instead of the usage, which for `render` is 16 lines."""
+    """argparse, but the usage is one line pointing to the help (that of `render` fills
+    16), and the error, last as in argparse, starts with the program's name, subcommand
+    or not."""
 
     def error(self, message: str) -> NoReturn:
-        self.exit(2, f"{PROG}: error: {message}\n(see: {self.prog} --help)\n")
+        self.exit(2, f"usage: {self.prog} ... (see {self.prog} --help)\n{PROG}: error: {message}\n")
 
 
 def build_parser() -> Parser:

@@ -63,12 +63,12 @@ def test_nothing_to_write_is_an_error(run_cli) -> None:
     assert "give -o OUT and/or --stills DIR" in err
 
 
-def test_an_option_error_is_one_line_and_a_pointer_to_the_help(run_cli) -> None:
+def test_an_option_error_is_a_pointer_to_the_help_and_the_error_line_last(run_cli) -> None:
     status, _, err = run_cli("render", "--text", "hi", "--crf", "abc")
     assert status == 2
     assert err.splitlines() == [
+        "usage: afterimage-video render ... (see afterimage-video render --help)",
         "afterimage-video: error: argument --crf: crf 'abc' is not a number",
-        "(see: afterimage-video render --help)",
     ]
 
 
