@@ -14,6 +14,9 @@ preset's file and key.
   whole output (an MP4's plays included) at most 24 hours
 - plays (--loop): 0..65536; a GIF's loop field is 16 bits (repeats after the first play)
 - crf: 0..51, x264's range
+- viewing (DPI@CM): more than 0 and at most 10000 pixels per inch (phones have about
+  500) and more than 0 and at most 10000 cm (100 m, a hall); the scale must leave the
+  paper's 25-px square at least 1 px, and what it scales stays within the bounds above
 """
 
 from __future__ import annotations
@@ -33,6 +36,8 @@ SHORTEST_SECONDS = Fraction(1, MAX_FPS)  # one frame at the highest frame rate
 MAX_PLAYS = 2**16
 MAX_CRF = 51
 MAX_LETTER_HEIGHT = float(MAX_SIDE)
+MAX_DPI = 10000
+MAX_DISTANCE_CM = 10000
 # Digits past which a whole number is out of every range here; int() of a much longer
 # text is slow or refused, so such a text is never converted.
 LONGEST_WHOLE = 30
@@ -99,6 +104,24 @@ def letter_height_problem(value: object) -> str | None:
         return (
             f"letter height {value:g} must be a number of cells more than 0 and at most"
             f" {MAX_SIDE} (a grid has at most {MAX_SIDE} cells a side)"
+        )
+    return None
+
+
+def dpi_problem(value: Fraction) -> str | None:
+    if not 0 < value <= MAX_DPI:
+        return (
+            f"pixel density {float(value):g} ppi must be more than 0 and at most {MAX_DPI} ppi"
+            " (a laptop has about 100 to 250, a phone about 500)"
+        )
+    return None
+
+
+def distance_problem(value: Fraction) -> str | None:
+    if not 0 < value <= MAX_DISTANCE_CM:
+        return (
+            f"viewing distance {float(value):g} cm must be more than 0 and at most"
+            f" {MAX_DISTANCE_CM} cm ({MAX_DISTANCE_CM // 100} m)"
         )
     return None
 
