@@ -125,7 +125,7 @@ def run_job(job: Job) -> Outcome:
         preset = load_preset(job.preset)
         request = video_request(preset.options, job.output, None)
         preset_keys = {"name": preset.name, "title": preset.title, "hash": job.fingerprint}
-        request = replace(request, extra={"preset": preset_keys})
+        request = replace(request, extra={**request.extra, "preset": preset_keys})
         notes = export(render_settings(preset.options), request)
     except AfterimageError as error:
         return Outcome(name, "failed", str(error))

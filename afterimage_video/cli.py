@@ -30,6 +30,7 @@ from .presets import (
     Sources,
     check_sequence,
     find_preset,
+    geometry_of,
     load_preset,
     overlay,
     packaged_presets_dir,
@@ -42,6 +43,7 @@ from .rules import BUILTIN_RULE_SETS, RuleSet, resolve_rule_set
 from .rules_report import list_text, report_document, report_text
 from .target_options import add_target_options, number_argument, sequence_targets
 from .timeline import ORDERS, parse_seconds, parse_seconds_list
+from .viewing import Viewing, parse_viewing, viewing_note
 
 
 class Parser(argparse.ArgumentParser):
@@ -180,6 +182,13 @@ def _add_render(render_parser: argparse.ArgumentParser) -> None:
         help=f"trigger box blur n, 1..m (default {DEFAULT_BLUR})",
     )
     add("--size", metavar="WxH", help="image size, 16..8192 px a side (default 800x600)")
+    add(
+        "--viewing",
+        metavar="DPI[@CM]",
+        help="the display's pixels per inch and the viewing distance in cm (default 60):"
+        " scale the defaults of --size, --square, --blur and the crosshair by"
+        " (DPI/98) x (CM/60), so they subtend the paper's angles (98 dpi from 60 cm)",
+    )
     add("--stills", type=Path, metavar="DIR", help="write bias.png, trigger-K.png, target-K.png")
     add(
         "-o",
@@ -259,6 +268,7 @@ FLAGS = {
     "profile": "--profile",
     "crf": "--crf",
     "loop": "--loop",
+    "viewing": "--viewing",
 }
 
 
@@ -269,6 +279,14 @@ def _size(text: str) -> tuple[int, int]:
         message = f"--size {problem}"
         raise InputError(message)
     return width, height
+
+
+def _viewing(text: str) -> Viewing:
+    viewing = parse_viewing(text)
+    if isinstance(viewing, str):
+        message = f"--viewing {viewing}"
+        raise InputError(message)
+    return viewing
 
 
 def _rules(text: str) -> RuleSet:
@@ -299,6 +317,7 @@ def options_from_args(args: argparse.Namespace) -> SequenceOptions:
         profile=args.profile,
         crf=args.crf,
         loop=args.loop,
+        viewing=None if args.viewing is None else _viewing(args.viewing),
     )
 
 
@@ -330,7 +349,10 @@ def run_render(args: argparse.Namespace) -> None:
         video_request(options, args.output, args.stills), sheet=args.sheet, sheet_crop=crop
     )
     settings = replace(render_settings(options), ignore_naive_model=args.ignore_naive_model)
-    for note in export(settings, request):
+    notes = export(settings, request)
+    if options.viewing is not None:
+        notes = (viewing_note(options.viewing, geometry_of(options)), *notes)
+    for note in notes:
         print(f"{PROG}: note: {note}", file=sys.stderr)
 
 

@@ -31,7 +31,7 @@ from .gif import MAX_CENTISECONDS
 from .grid import Geometry, parse_size, size_problem, square_problem
 from .limits import WholeRange, seconds_text, total_text
 from .mp4 import DEFAULT_CRF, Mp4Options
-from .pipeline import DEFAULT_BLUR, DEFAULT_SEED, RenderSettings
+from .pipeline import DEFAULT_SEED, RenderSettings
 from .rules import BUILTIN_RULE_SETS, RuleSet, load_rule_set_file
 from .sourcefile import read_toml
 from .target import (
@@ -43,9 +43,18 @@ from .target import (
     target_from_entry,
 )
 from .timeline import DEFAULT_FPS, Timing, bias_duration, trigger_count_problem, trigger_durations
+from .viewing import (
+    PAPER_SIZE,
+    PAPER_SQUARE,
+    DisplayGeometry,
+    Viewing,
+    display_geometry,
+    viewing_entry,
+    viewing_value,
+)
 
-DEFAULT_SQUARE = 25
-DEFAULT_SIZE = (800, 600)
+DEFAULT_SQUARE = PAPER_SQUARE
+DEFAULT_SIZE = PAPER_SIZE
 FORMATS = ("mp4", "gif")
 
 
@@ -67,6 +76,7 @@ class SequenceOptions:
     profile: str | None = None
     crf: float | None = None
     loop: int | None = None
+    viewing: Viewing | None = None  # scales the defaults of size, square, blur and crosshair
 
 
 def overlay(base: SequenceOptions, top: SequenceOptions) -> SequenceOptions:
@@ -106,11 +116,26 @@ def check_sequence(options: SequenceOptions, fmt: str | None, sources: Sources) 
     number of targets, every duration at least one frame (and within a GIF
     frame's longest delay), the plays for the format (`fmt`: "mp4", "gif",
     "json", or None when no sequence is written) and the whole output within
-    24 hours.
+    24 hours. A value that the viewing scales, and that is not given, is named by
+    where the viewing came from.
     """
-    width, height = options.size or DEFAULT_SIZE
-    square = _default(options.square, DEFAULT_SQUARE)
-    blur = _default(options.blur, DEFAULT_BLUR)
+    geometry = geometry_of(options)
+    if options.viewing is not None:
+        where = _viewing_source(sources("viewing"), options.viewing)
+        scaled = {name: where for name in ("size", "square", "blur")}
+        sources = Sources({**scaled, **sources.named, "viewing": where})
+    width, height = geometry.size
+    square, blur = geometry.square, geometry.blur
+    if geometry.size_scaled and options.viewing is not None:
+        problem = size_problem(width, height)
+        if problem is not None:
+            paper = "x".join(map(str, PAPER_SIZE))
+            message = (
+                f"{sources('viewing')}: the paper's {paper} px image scaled by"
+                f" {float(options.viewing.scale):.3g} would be {problem};"
+                " give the size (--size WxH, or the key size)"
+            )
+            raise InputError(message)
     problem = square_problem(square, width, height)
     if problem is not None:
         message = f"{sources('square')}: {problem} ({sources('size')})"
@@ -124,6 +149,13 @@ def check_sequence(options: SequenceOptions, fmt: str | None, sources: Sources) 
         raise InputError(message)
     if options.targets and fmt is not None:
         _check_timing(options, len(options.targets), fmt, sources)
+
+
+def _viewing_source(named: str, viewing: Viewing) -> str:
+    """'--viewing 220@50', or "x.toml: key 'viewing' ('220@50')": where, and what it was."""
+    if named.startswith("--"):
+        return f"{named} {viewing.text}"
+    return f"{named} ({viewing.text!r})"
 
 
 def _check_timing(options: SequenceOptions, triggers: int, fmt: str, sources: Sources) -> None:
@@ -175,6 +207,12 @@ def _default(value: int | None, default: int) -> int:
     return default if value is None else value
 
 
+def geometry_of(options: SequenceOptions) -> DisplayGeometry:
+    """The image size, square, blur and crosshair: those given, the rest the paper's (scaled
+    for the viewing, if one is given)."""
+    return display_geometry(options.viewing, options.size, options.square, options.blur)
+
+
 def render_settings(options: SequenceOptions) -> RenderSettings:
     if not options.targets:
         message = (
@@ -182,13 +220,15 @@ def render_settings(options: SequenceOptions) -> RenderSettings:
             " --pattern SPEC (two or more make a multi-trigger sequence)"
         )
         raise InputError(message)
-    width, height = options.size or DEFAULT_SIZE
+    geometry = geometry_of(options)
+    width, height = geometry.size
     return RenderSettings(
         targets=options.targets,
         rules=options.rules or BUILTIN_RULE_SETS["f6"],
         seed=DEFAULT_SEED if options.seed is None else options.seed,
-        geometry=Geometry(width, height, _default(options.square, DEFAULT_SQUARE)),
-        blur=DEFAULT_BLUR if options.blur is None else options.blur,
+        geometry=Geometry(width, height, geometry.square),
+        blur=geometry.blur,
+        crosshair=geometry.crosshair,
     )
 
 
@@ -205,7 +245,12 @@ def video_request(
         profile=options.profile or "browser",
         crf=DEFAULT_CRF if options.crf is None else options.crf,
     )
-    return VideoRequest(output=output, stills=stills, timing=timing, mp4=mp4, loop=options.loop)
+    extra: dict[str, Any] = {}
+    if options.viewing is not None:
+        extra["viewing"] = viewing_entry(options.viewing, geometry_of(options))
+    return VideoRequest(
+        output=output, stills=stills, timing=timing, mp4=mp4, loop=options.loop, extra=extra
+    )
 
 
 @dataclass(frozen=True)
@@ -272,6 +317,15 @@ def _size(value: Any, path: Path) -> tuple[int, int] | None:
     if problem is not None:
         raise _fail(path, "size", f"image size {problem}")
     return width, height
+
+
+def _viewing(value: Any, path: Path) -> Viewing | None:
+    if value is None:
+        return None
+    viewing = viewing_value(value)
+    if isinstance(viewing, str):
+        raise _fail(path, "viewing", viewing)
+    return viewing
 
 
 def _rules(value: Any, path: Path) -> tuple[RuleSet | None, Path | None]:
@@ -374,6 +428,7 @@ def load_preset(path: Path) -> Preset:
         profile=_choice(document, "profile", path, ("browser", "exact")),
         crf=_crf(document.get("crf"), path),
         loop=_int(document, "loop", path, limits.PLAYS),
+        viewing=_viewing(document.get("viewing"), path),
     )
     preset = Preset(path.stem, path, title, options, rules_file, document)
     check_sequence(options, preset.format, Sources.of_preset(path, options))
