@@ -36,7 +36,7 @@ PAPER_SIZE = (_PAPER.width, _PAPER.height)
 PAPER_SQUARE = _PAPER.square
 
 _NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)"
-_VIEWING = re.compile(rf"\s*({_NUMBER})\s*(?:@\s*({_NUMBER})\s*)?")
+_VIEWING = re.compile(rf"\s*({_NUMBER})\s*(?:@\s*({_NUMBER})\s*)?", re.ASCII)
 SYNTAX = "DPI@CM, e.g. 220@50: the display's pixels per inch, then the viewing distance in cm"
 
 
