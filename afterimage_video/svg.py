@@ -284,93 +284,111 @@ def _error_context(
     return "" if inner is None else f" inside {opened}"
 
 
-def parse_xml(data: bytes, name: str) -> _Node:
-    """The element tree, built by expat with every entity declaration refused."""
-    encoding = xml_encoding(data, name)
-    parser = expat.ParserCreate(encoding, namespace_separator=" ")
-    parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
-    stack: list[_Node] = []
-    roots: list[_Node] = []
-    count = 0
-    root_namespace: str | None = None
+class _TreeBuilder:
+    """expat's handlers: they build the element tree and refuse what could make the file
+    hostile (entities, too many or too deeply nested elements) or restyle it from outside."""
 
-    def refuse(what: str) -> None:
-        message = f"{name} line {parser.CurrentLineNumber}: {what} are refused in SVG files"
+    def __init__(self, parser: expat.XMLParserType, name: str) -> None:
+        self.parser = parser
+        self.name = name
+        self.open: list[_Node] = []  # the elements started and not yet ended, innermost last
+        self.roots: list[_Node] = []
+        self.count = 0
+        self.root_namespace: str | None = None
+        parser.StartElementHandler = self.start
+        parser.EndElementHandler = self.end
+        parser.CharacterDataHandler = self.characters
+        parser.StartDoctypeDeclHandler = self.doctype
+        parser.EntityDeclHandler = lambda *args: self.refuse("entity declarations")
+        parser.ExternalEntityRefHandler = self.external
+        parser.ProcessingInstructionHandler = self.instruction
+
+    def refuse(self, what: str) -> None:
+        line = self.parser.CurrentLineNumber
+        message = f"{self.name} line {line}: {what} are refused in SVG files"
         raise ShapeError(message)
 
-    def start(tag: str, attrs: dict[str, str]) -> None:
-        nonlocal count, root_namespace
-        count += 1
-        if count > MAX_ELEMENTS:
-            message = f"{name}: more than {MAX_ELEMENTS:,} elements; simplify the drawing"
+    def check_size(self) -> None:
+        """Refuse one element too many, or one nested too deep, before it is built."""
+        if self.count > MAX_ELEMENTS:
+            message = f"{self.name}: more than {MAX_ELEMENTS:,} elements; simplify the drawing"
             raise ShapeError(message)
-        if len(stack) >= MAX_DEPTH:
+        if len(self.open) >= MAX_DEPTH:
             message = (
-                f"{name} line {parser.CurrentLineNumber}: elements nested more than"
+                f"{self.name} line {self.parser.CurrentLineNumber}: elements nested more than"
                 f" {MAX_DEPTH} deep"
             )
             raise ShapeError(message)
+
+    def start(self, tag: str, attrs: dict[str, str]) -> None:
+        self.count += 1
+        self.check_size()
         namespace, local = _split_name(tag)
-        if root_namespace is None:
-            root_namespace = namespace
+        if self.root_namespace is None:
+            self.root_namespace = namespace
         # A file without xmlns (hand-written) is taken as SVG throughout.
-        in_svg = namespace == SVG_NS or namespace == root_namespace == ""
+        in_svg = namespace == SVG_NS or namespace == self.root_namespace == ""
         own = {key: value for key, value in attrs.items() if " " not in key}
-        node = _Node(local, in_svg, own, parser.CurrentLineNumber, parser.CurrentColumnNumber + 1)
-        (stack[-1].children if stack else roots).append(node)
-        stack.append(node)
+        line, column = self.parser.CurrentLineNumber, self.parser.CurrentColumnNumber + 1
+        node = _Node(local, in_svg, own, line, column)
+        (self.open[-1].children if self.open else self.roots).append(node)
+        self.open.append(node)
 
-    def end(tag: str) -> None:
-        stack.pop()
+    def end(self, tag: str) -> None:
+        self.open.pop()
 
-    def characters(text: str) -> None:
-        if stack and stack[-1].tag == "style":  # the only element whose text matters
-            stack[-1].text.append(text)
+    def characters(self, text: str) -> None:
+        if self.open and self.open[-1].tag == "style":  # the only element whose text matters
+            self.open[-1].text.append(text)
 
     def doctype(
-        doctype_name: str, system_id: str | None, public_id: str | None, internal: bool
+        self, doctype_name: str, system_id: str | None, public_id: str | None, internal: bool
     ) -> None:
         # An external DTD is named but never read; an internal subset could declare entities.
         if internal:
-            refuse("DOCTYPE declarations with an internal subset [...] (they declare entities)")
+            what = "DOCTYPE declarations with an internal subset [...] (they declare entities)"
+            self.refuse(what)
 
-    parser.StartElementHandler = start
-    parser.EndElementHandler = end
-    parser.CharacterDataHandler = characters
-    parser.StartDoctypeDeclHandler = doctype
-    parser.EntityDeclHandler = lambda *args: refuse("entity declarations")
-
-    def external(*args: str | None) -> int:
-        refuse("external entities")
+    def external(self, *args: str | None) -> int:
+        self.refuse("external entities")
         return 0
 
-    parser.ExternalEntityRefHandler = external
-
-    def instruction(target: str, data: str) -> None:
+    def instruction(self, target: str, data: str) -> None:
         # A style sheet linked from outside the drawing (never fetched) would restyle it, as a
         # <style> element would: refused alike rather than drawn in the wrong colours.
         if target == "xml-stylesheet":
             message = (
-                f"{name} line {parser.CurrentLineNumber}: <?xml-stylesheet?>: CSS style sheets"
-                ' are not supported; use presentation attributes (fill=...) or style="..."'
-                " on the elements"
+                f"{self.name} line {self.parser.CurrentLineNumber}: <?xml-stylesheet?>: CSS"
+                " style sheets are not supported; use presentation attributes (fill=...) or"
+                ' style="..." on the elements'
             )
             raise ShapeError(message)
 
-    parser.ProcessingInstructionHandler = instruction
-    try:
-        parser.Parse(data, True)
-    except expat.ExpatError as error:
-        reason = expat.ErrorString(error.code)
-        where = f"{name} line {error.lineno}, column {error.offset + 1}"
-        context = _error_context(data, encoding, error, stack)
-        message = f"{where}: not well-formed XML: {reason}{context}"
-        raise ShapeError(message) from None
+
+def _svg_root(roots: list[_Node], name: str) -> _Node:
+    """The document's root element, which must be an <svg> in SVG's namespace (or in none)."""
     if not roots or roots[0].tag != "svg" or not roots[0].svg:
         found = f"<{roots[0].tag}>" if roots else "nothing"
         message = f"{name}: not an SVG drawing: the root element is {found}, not <svg>"
         raise ShapeError(message)
     return roots[0]
+
+
+def parse_xml(data: bytes, name: str) -> _Node:
+    """The element tree, built by expat with every entity declaration refused."""
+    encoding = xml_encoding(data, name)
+    parser = expat.ParserCreate(encoding, namespace_separator=" ")
+    parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
+    builder = _TreeBuilder(parser, name)
+    try:
+        parser.Parse(data, True)
+    except expat.ExpatError as error:
+        reason = expat.ErrorString(error.code)
+        where = f"{name} line {error.lineno}, column {error.offset + 1}"
+        context = _error_context(data, encoding, error, builder.open)
+        message = f"{where}: not well-formed XML: {reason}{context}"
+        raise ShapeError(message) from None
+    return _svg_root(builder.roots, name)
 
 
 # ---------------------------------------------------------------- values
