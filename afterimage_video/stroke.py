@@ -173,18 +173,22 @@ def _polygon_ops(points: Sequence[Point]) -> list[PenOp]:
     return ops
 
 
-def _disc_ops(centre: Point, radius: float) -> list[PenOp]:
-    """A circle as four cubic quarters, turning the same way as `_polygon_ops` makes polygons."""
-    cx, cy = centre
-    r, k = radius, radius * KAPPA
+def ellipse_ops(cx: float, cy: float, rx: float, ry: float) -> list[PenOp]:
+    """An axis-aligned ellipse as four cubic quarters, turning the same way as `_polygon_ops`
+    makes polygons."""
+    kx, ky = rx * KAPPA, ry * KAPPA
     return [
-        ("moveTo", ((cx + r, cy),)),
-        ("curveTo", ((cx + r, cy + k), (cx + k, cy + r), (cx, cy + r))),
-        ("curveTo", ((cx - k, cy + r), (cx - r, cy + k), (cx - r, cy))),
-        ("curveTo", ((cx - r, cy - k), (cx - k, cy - r), (cx, cy - r))),
-        ("curveTo", ((cx + k, cy - r), (cx + r, cy - k), (cx + r, cy))),
+        ("moveTo", ((cx + rx, cy),)),
+        ("curveTo", ((cx + rx, cy + ky), (cx + kx, cy + ry), (cx, cy + ry))),
+        ("curveTo", ((cx - kx, cy + ry), (cx - rx, cy + ky), (cx - rx, cy))),
+        ("curveTo", ((cx - rx, cy - ky), (cx - kx, cy - ry), (cx, cy - ry))),
+        ("curveTo", ((cx + kx, cy - ry), (cx + rx, cy - ky), (cx + rx, cy))),
         ("closePath", ()),
     ]
+
+
+def _disc_ops(centre: Point, radius: float) -> list[PenOp]:
+    return ellipse_ops(*centre, radius, radius)
 
 
 def _polyline_ops(points: list[Point], closed: bool, style: StrokeStyle) -> list[PenOp]:

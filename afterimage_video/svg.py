@@ -59,7 +59,7 @@ from .raster import (
     record,
 )
 from .sourcefile import read_limited
-from .stroke import CAPS, StrokeStyle, stroke_outline
+from .stroke import CAPS, KAPPA, StrokeStyle, ellipse_ops, stroke_outline
 
 SVG_NS = "http://www.w3.org/2000/svg"
 MAX_BYTES = 4 * 1024 * 1024
@@ -152,7 +152,6 @@ NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 NUMBER_RE = re.compile(NUMBER)
 LENGTH_RE = re.compile(rf"\s*({NUMBER})\s*([a-z]*)\s*")
 TRANSFORM_RE = re.compile(r"\s*(matrix|translate|scale|rotate|skewX|skewY)\s*\(([^()]*)\)\s*,?")
-KAPPA = 0.5522847498307936
 
 
 @dataclass(frozen=True)
@@ -692,18 +691,6 @@ def _polygon(points: list[Point], closed: bool) -> list[PenOp]:
     return ops
 
 
-def _ellipse(cx: float, cy: float, rx: float, ry: float) -> list[PenOp]:
-    kx, ky = rx * KAPPA, ry * KAPPA
-    return [
-        ("moveTo", ((cx + rx, cy),)),
-        ("curveTo", ((cx + rx, cy + ky), (cx + kx, cy + ry), (cx, cy + ry))),
-        ("curveTo", ((cx - kx, cy + ry), (cx - rx, cy + ky), (cx - rx, cy))),
-        ("curveTo", ((cx - rx, cy - ky), (cx - kx, cy - ry), (cx, cy - ry))),
-        ("curveTo", ((cx + kx, cy - ry), (cx + rx, cy - ky), (cx + rx, cy))),
-        ("closePath", ()),
-    ]
-
-
 def _rect(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
     x = _attribute(node, "x", where, 0.0, viewport) or 0.0
     y = _attribute(node, "y", where, 0.0, viewport) or 0.0
@@ -745,7 +732,7 @@ def _circle_or_ellipse(node: _Node, where: str, viewport: Viewport | None) -> li
         rx, ry = (rx if rx is not None else ry), (ry if ry is not None else rx)
     if not rx or not ry:
         return []
-    return _ellipse(cx, cy, rx, ry)
+    return ellipse_ops(cx, cy, rx, ry)
 
 
 def _points(node: _Node, where: str, viewport: Viewport | None) -> list[PenOp]:
