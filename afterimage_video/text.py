@@ -42,6 +42,7 @@ GRID_FONT_FILE = "AfterimageGrid.ttf"
 # Far more than any font needs (large CJK fonts are 20-60 MiB), little enough to hold in memory.
 MAX_FONT_BYTES = 128 * 1024 * 1024
 NARROW_SUFFIX = ".narrow"
+OFF_GRID_HINT = "use a smaller --offset, a shorter word or a smaller --letter-height"
 
 # Which letters go narrow first when several save the same width: the grid
 # font's alternates ranked by the share of their ink in strokes 2 cells thick,
@@ -266,6 +267,52 @@ def box_cells(bounds: Box, cells_per_unit: float) -> tuple[int, int]:
     return width, height
 
 
+def _check_word(word: str, letter_height: float) -> None:
+    if not word.strip():
+        message = "text is empty; give a word with --text"
+        raise FitError(message)
+    problem = letter_height_problem(letter_height)
+    if problem is not None:
+        message = f"letter height {problem}"
+        raise FitError(message)
+
+
+@dataclass(frozen=True)
+class _WordGlyphs:
+    """A word's glyphs in one font at one scale, measured with any of its letters narrow."""
+
+    font: TTFont
+    names: tuple[str, ...]
+    order: tuple[int, ...]  # the letters' positions in the order they go narrow
+    cells_per_unit: float
+    boxes: _InkBoxes
+
+    @classmethod
+    def load(cls, word: str, font_path: Path, letter_height: float) -> _WordGlyphs:
+        font = load_font(font_path)
+        names = glyph_names(word, font, font_path)
+        order = narrowing_order(word, names, font)
+        cells_per_unit = letter_height / cap_height(font, font_path)
+        return cls(font, names, order, cells_per_unit, _InkBoxes(font.getGlyphSet(), {}))
+
+    def run(self, positions: tuple[int, ...]) -> Run:
+        """The glyph run with the letters at `positions` narrow."""
+        return glyph_run(narrowed(self.names, positions), self.font)
+
+    def bounds(self, positions: tuple[int, ...]) -> Box | None:
+        return self.boxes.run(self.run(positions))
+
+    def cells(self, positions: tuple[int, ...]) -> tuple[int, int]:
+        bounds = self.bounds(positions)
+        return (0, 0) if bounds is None else box_cells(bounds, self.cells_per_unit)
+
+    def narrow_to_fit(self, geometry: Geometry, offset: Offset) -> tuple[int, ...]:
+        """The positions of the letters to draw narrow: the fewest that make the word fit, or
+        every one that can be where even that is not enough."""
+        fewest = fewest_narrow(self.cells, self.order, geometry, offset)
+        return self.order if fewest is None else fewest
+
+
 def layout_word(
     word: str,
     geometry: Geometry,
@@ -279,48 +326,28 @@ def layout_word(
     the first k letters of `narrowing_order`, with k as small as fits; if even
     all of them do not fit, the error counts the word at its narrowest.
     """
-    if not word.strip():
-        message = "text is empty; give a word with --text"
-        raise FitError(message)
-    problem = letter_height_problem(letter_height)
-    if problem is not None:
-        message = f"letter height {problem}"
-        raise FitError(message)
-    font = load_font(font_path)
-    names = glyph_names(word, font, font_path)
-    order = narrowing_order(word, names, font)
-    cells_per_unit = letter_height / cap_height(font, font_path)
-    boxes = _InkBoxes(font.getGlyphSet(), {})
-
-    def run_with(positions: tuple[int, ...]) -> Run:
-        return glyph_run(narrowed(names, positions), font)
-
-    def cells_with(positions: tuple[int, ...]) -> tuple[int, int]:
-        bounds = boxes.run(run_with(positions))
-        return (0, 0) if bounds is None else box_cells(bounds, cells_per_unit)
-
-    regular = boxes.run(run_with(()))
+    _check_word(word, letter_height)
+    glyphs = _WordGlyphs.load(word, font_path, letter_height)
+    regular = glyphs.bounds(())
     if regular is None:
         message = f"text {word!r} draws no ink in {font_path.name}"
         raise FitError(message)
-    fewest = fewest_narrow(cells_with, order, geometry, offset)
-    positions = order if fewest is None else fewest
-    run = run_with(positions)
-    bounds = boxes.run(run) or regular
-    width, height = box_cells(bounds, cells_per_unit)
+    positions = glyphs.narrow_to_fit(geometry, offset)
+    run = glyphs.run(positions)
+    bounds = glyphs.boxes.run(run) or regular
+    width, height = box_cells(bounds, glyphs.cells_per_unit)
     if width > geometry.columns or height > geometry.rows:
         misfit = Misfit(word, width, height, letter_height, geometry, offset, bool(positions))
         raise WordMisfitError(misfit)
-    hint = "use a smaller --offset, a shorter word or a smaller --letter-height"
-    left, top = box_origin(width, height, geometry, offset, f"text {word!r}", hint)
+    left, top = box_origin(width, height, geometry, offset, f"text {word!r}", OFF_GRID_HINT)
     return Layout(
         glyphs=run,
-        cells_per_unit=cells_per_unit,
+        cells_per_unit=glyphs.cells_per_unit,
         left_cell=left,
         top_cell=top,
         bounds=bounds,
         narrowed=tuple(sorted(positions)),
-        regular_columns=box_cells(regular, cells_per_unit)[0],
+        regular_columns=box_cells(regular, glyphs.cells_per_unit)[0],
     )
 
 
