@@ -129,6 +129,80 @@ def _outputs_named(
     return named
 
 
+@dataclass(frozen=True)
+class _Sequence:
+    """The sequence in the output's format: its writer (None for the manifest alone), the
+    notes and the keys the format adds to the manifest."""
+
+    writer: Writer | None
+    notes: tuple[str, ...]
+    manifest: dict[str, Any]
+
+
+def _gif_sequence(
+    images: Mapping[str, RGB], timeline: Timeline, settings: RenderSettings, loop: int
+) -> _Sequence:
+    gif = gif_plan(timeline, loop)
+    geometry, crosshair = settings.geometry, settings.crosshair
+    exact = cell_centre_mask(geometry) | crosshair_mask(geometry, crosshair)
+    fitted, merges = fit_images(images, exact)
+    notes = (*gif.notes, *(merge_note(name, merge) for name, merge in merges.items()))
+    merged = {name: merge.manifest_entry() for name, merge in merges.items()}
+    return _Sequence(gif_writer(fitted, gif), notes, {"loop": loop, "palette_merges": merged})
+
+
+def _mp4_sequence(
+    output: Path,
+    images: Mapping[str, RGB],
+    timeline: Timeline,
+    settings: RenderSettings,
+    timing: Timing,
+    options: Mp4Options,
+) -> _Sequence:
+    # The greys that must survive lossy coding are the cells' own, not the crosshair's.
+    geometry, crosshair = settings.geometry, settings.crosshair
+    probes = cell_centre_mask(geometry) & ~crosshair_mask(geometry, crosshair)
+    video = _encoded(output, images, timeline, options, probes)
+    manifest: dict[str, Any] = {
+        "plays": timing.plays,
+        "profile": options.profile,
+        "crf": options.crf,
+    }
+    if options.profile == "browser":
+        manifest["crf_used"] = video.crfs
+    return _Sequence(mp4_writer(video), video.notes(), manifest)
+
+
+def _sequence(
+    settings: RenderSettings,
+    request: VideoRequest,
+    output: Path,
+    rendered: Rendered,
+    timing: Timing,
+    timeline: Timeline,
+) -> _Sequence:
+    """The timed sequence in the format `output` names."""
+    fmt = output_format(output)
+    images = sequence_images(rendered)
+    if fmt == "gif":
+        loop = 0 if request.loop is None else request.loop
+        return _gif_sequence(images, timeline, settings, loop)
+    if fmt == "mp4":
+        return _mp4_sequence(output, images, timeline, settings, timing, request.mp4)
+    return _Sequence(None, (), {"plays": timing.plays})
+
+
+def _check_request(request: VideoRequest) -> str | None:
+    """The output's format, after the checks that need no rendering; None with no output."""
+    if request.output is None and request.stills is None and request.sheet is None:
+        message = "nothing to write: give -o OUT and/or --stills DIR (or --sheet SHEET.png)"
+        raise InputError(message)
+    fmt = None if request.output is None else output_format(request.output)
+    if request.sheet is not None:
+        check_sheet_path(request.sheet)
+    return fmt
+
+
 def export(settings: RenderSettings, request: VideoRequest) -> tuple[str, ...]:
     """Render and write everything asked for; returns notes for the user.
 
@@ -137,16 +211,10 @@ def export(settings: RenderSettings, request: VideoRequest) -> tuple[str, ...]:
     Everything that can fail before writing is done first: checks, rendering
     and encoding (into memory). Only then are folders made and files written.
     """
-    if request.output is None and request.stills is None and request.sheet is None:
-        message = "nothing to write: give -o OUT and/or --stills DIR (or --sheet SHEET.png)"
-        raise InputError(message)
-    fmt = None if request.output is None else output_format(request.output)
-    if request.sheet is not None:
-        check_sheet_path(request.sheet)
+    fmt = _check_request(request)
     timing = request.timing
     if fmt in ("mp4", "json"):
         timing = replace(timing, plays=_mp4_plays(request.loop))
-    gif_loop = 0 if request.loop is None else request.loop
     rendered = render(settings)
     check_distinct(_outputs_named(request, rendered, fmt))
     planned = plan(timing, len(rendered.trigger_images))
@@ -157,29 +225,11 @@ def export(settings: RenderSettings, request: VideoRequest) -> tuple[str, ...]:
     if request.sheet is not None:
         outputs[request.sheet] = sheet_writer(rendered, request.sheet_crop)
     if request.output is not None:
-        images = sequence_images(rendered)
-        geometry, crosshair = settings.geometry, settings.crosshair
-        extra: dict[str, Any] = {"order": timing.order, "format": fmt}
-        if fmt == "gif":
-            gif = gif_plan(planned.timeline, gif_loop)
-            notes.extend(gif.notes)
-            exact = cell_centre_mask(geometry) | crosshair_mask(geometry, crosshair)
-            fitted, merges = fit_images(images, exact)
-            notes.extend(merge_note(name, merge) for name, merge in merges.items())
-            extra["loop"] = gif_loop
-            extra["palette_merges"] = {n: m.manifest_entry() for n, m in merges.items()}
-            outputs[request.output] = gif_writer(fitted, gif)
-        else:
-            extra["plays"] = timing.plays
-        if fmt == "mp4":
-            probes = cell_centre_mask(geometry) & ~crosshair_mask(geometry, crosshair)
-            video = _encoded(request.output, images, planned.timeline, request.mp4, probes)
-            notes.extend(video.notes())
-            extra.update(profile=request.mp4.profile, crf=request.mp4.crf)
-            if request.mp4.profile == "browser":
-                extra["crf_used"] = video.crfs
-            outputs[request.output] = mp4_writer(video)
-        extra.update(request.extra)
+        sequence = _sequence(settings, request, request.output, rendered, timing, planned.timeline)
+        notes.extend(sequence.notes)
+        if sequence.writer is not None:
+            outputs[request.output] = sequence.writer
+        extra = {"order": timing.order, "format": fmt, **sequence.manifest, **request.extra}
         document = sequence_manifest(rendered, planned.timeline, extra)
         outputs[manifest_path(request.output)] = json_writer(document)
     write_all(outputs)
