@@ -113,6 +113,70 @@ def _distance(a: int, b: int) -> int:
     return max(abs(x - y) for x, y in zip(_rgb(a), _rgb(b), strict=True))
 
 
+def _unpacked(packed: np.ndarray[Any, Any]) -> np.ndarray[Any, Any]:
+    """Numbers 0xRRGGBB back to colours: one more axis, of red, green and blue."""
+    return np.stack([(packed >> 16) & 255, (packed >> 8) & 255, packed & 255], axis=-1)
+
+
+def _exact_colours(
+    packed: np.ndarray[Any, Any], exact: np.ndarray[Any, np.dtype[np.bool_]]
+) -> set[int]:
+    """The colours of the pixels that must stay exact; refused if a GIF frame cannot hold them."""
+    kept = set(np.unique(packed[exact]).tolist())
+    if len(kept) > MAX_COLOURS:
+        message = (
+            f"{len(kept)} colours must stay exact (cell centres and crosshair), more than a"
+            f" GIF frame's {MAX_COLOURS}; write MP4 instead"
+        )
+        raise OutputError(message)
+    return kept
+
+
+def _merge_least_used(
+    colours: np.ndarray[Any, Any], counts: np.ndarray[Any, Any], kept: set[int]
+) -> dict[int, int]:
+    """Which colour merges into which, least-used first, until MAX_COLOURS remain.
+
+    A colour merged into is added to `kept`: a pixel moved once is not moved again.
+    """
+    remaining = set(colours.tolist())
+    candidates = sorted(
+        (int(count), int(colour)) for colour, count in zip(colours, counts, strict=True)
+    )
+    mapping: dict[int, int] = {}
+    for _, colour in candidates:
+        if len(remaining) <= MAX_COLOURS:
+            break
+        if colour in kept:
+            continue
+        remaining.discard(colour)
+        into = min(remaining, key=lambda other: (_distance(colour, other), other))
+        mapping[colour] = into
+        kept.add(into)
+    if len(remaining) > MAX_COLOURS:  # every colour left is needed exactly
+        message = (
+            f"the image needs {len(remaining)} exact colours, more than a GIF frame's"
+            f" {MAX_COLOURS}; write MP4 instead"
+        )
+        raise OutputError(message)
+    return mapping
+
+
+def _recoloured(
+    image: RGB, packed: np.ndarray[Any, Any], mapping: dict[int, int]
+) -> tuple[RGB, int]:
+    """The image with every pixel of a merged colour in the colour it merged into; how many
+    pixels changed."""
+    lookup_from = np.array(sorted(mapping), dtype=np.uint32)
+    lookup_to = np.array([mapping[c] for c in sorted(mapping)], dtype=np.uint32)
+    position = np.searchsorted(lookup_from, packed)
+    position = np.minimum(position, len(lookup_from) - 1)
+    moved = lookup_from[position] == packed
+    fitted = image.copy()
+    fitted[moved] = _unpacked(lookup_to[position[moved]])
+    return fitted, int(moved.sum())
+
+
 def fit_palette(image: RGB, exact: np.ndarray[Any, np.dtype[np.bool_]]) -> tuple[RGB, ColourMerge]:
     """The image with at most 256 colours, the colours of the `exact` pixels untouched.
 
@@ -125,44 +189,11 @@ def fit_palette(image: RGB, exact: np.ndarray[Any, np.dtype[np.bool_]]) -> tuple
     colours, counts = np.unique(packed, return_counts=True)
     if len(colours) <= MAX_COLOURS:
         return image, ColourMerge((), 0, 0)
-    kept = set(np.unique(packed[exact]).tolist())
-    if len(kept) > MAX_COLOURS:
-        message = (
-            f"{len(kept)} colours must stay exact (cell centres and crosshair), more than a"
-            f" GIF frame's {MAX_COLOURS}; write MP4 instead"
-        )
-        raise OutputError(message)
-    remaining = set(colours.tolist())
-    candidates = sorted(
-        (int(count), int(colour)) for colour, count in zip(colours, counts, strict=True)
-    )
-    mapping: dict[int, int] = {}
-    for _, colour in candidates:
-        if len(remaining) <= MAX_COLOURS:
-            break
-        if colour in kept or colour in mapping.values():
-            continue
-        remaining.discard(colour)
-        into = min(remaining, key=lambda other: (_distance(colour, other), other))
-        mapping[colour] = into
-        kept.add(into)
-    if len(remaining) > MAX_COLOURS:  # every colour left is needed exactly
-        message = (
-            f"the image needs {len(remaining)} exact colours, more than a GIF frame's"
-            f" {MAX_COLOURS}; write MP4 instead"
-        )
-        raise OutputError(message)
-    lookup_from = np.array(sorted(mapping), dtype=np.uint32)
-    lookup_to = np.array([mapping[c] for c in sorted(mapping)], dtype=np.uint32)
-    position = np.searchsorted(lookup_from, packed)
-    position = np.minimum(position, len(lookup_from) - 1)
-    moved = lookup_from[position] == packed
-    fitted = image.copy()
-    targets = lookup_to[position[moved]]
-    fitted[moved] = np.stack([(targets >> 16) & 255, (targets >> 8) & 255, targets & 255], -1)
+    mapping = _merge_least_used(colours, counts, _exact_colours(packed, exact))
+    fitted, pixels = _recoloured(image, packed, mapping)
     merge = ColourMerge(
         merged=tuple((_rgb(a), _rgb(b)) for a, b in sorted(mapping.items())),
-        pixels=int(moved.sum()),
+        pixels=pixels,
         largest_change=max(_distance(a, b) for a, b in mapping.items()),
     )
     return fitted, merge
@@ -201,7 +232,7 @@ def palette_image(image: RGB) -> Image.Image:
             " write MP4 instead, or use fewer blur levels"
         )
         raise OutputError(message)
-    palette = np.stack([(colours >> 16) & 255, (colours >> 8) & 255, colours & 255], axis=1)
+    palette = _unpacked(colours)
     size = (image.shape[1], image.shape[0])
     result = Image.frombytes("P", size, indices.astype(np.uint8).tobytes())
     result.putpalette(palette.astype(np.uint8).tobytes())
