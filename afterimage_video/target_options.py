@@ -205,6 +205,12 @@ TARGET_SETTINGS = (
 def add_target_options(parser: argparse.ArgumentParser) -> None:
     """The target options of `render`. A setting not given stays None, so that it is known
     whether it was given: only given ones override a preset's targets."""
+    _add_targets(parser)
+    _add_target_settings(parser)
+
+
+def _add_targets(parser: argparse.ArgumentParser) -> None:
+    """--text, --svg, ...: each one appends a target to `targets`."""
     parser.set_defaults(targets=[])
     for flag, kind, metavar, help_text in TARGET_OPTIONS:
         parser.add_argument(
@@ -215,6 +221,10 @@ def add_target_options(parser: argparse.ArgumentParser) -> None:
             metavar=metavar,
             help=f"{help_text}; each is one target, in command-line order",
         )
+
+
+def _add_target_settings(parser: argparse.ArgumentParser) -> None:
+    """--font, --fit, ...: settings of the targets, given once for all of them."""
     add = parser.add_argument
     add("--font", type=Path, metavar="FILE", help="a TTF/OTF font instead of the grid font")
     add(
