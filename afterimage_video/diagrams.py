@@ -346,6 +346,45 @@ def wrap_title(text: str, size: float, width: float) -> list[str]:
     return lines or [""]
 
 
+def _header(rules: RuleSet, title: list[str], down: float) -> list[Shape]:
+    """The title, the rule set's classification and the three column headings."""
+    shapes: list[Shape] = [
+        Text(WIDTH / 2, 30 + k * TITLE_LINE, line, TITLE_SIZE) for k, line in enumerate(title)
+    ]
+    shapes.append(Text(WIDTH / 2, 56 + down, classification(properties(rules)), 14, MUTED))
+    for name, letter, words in (
+        ("bias", "B", "bias"),
+        ("trigger", "T", "trigger"),
+        ("afterimage", "A", "afterimage"),
+    ):
+        shapes.append(Text(COLUMN_X[name], 92 + down, f"{letter}  {words}", 15))
+    return shapes
+
+
+def _pair_arrows(
+    rules: RuleSet, by_key: dict[str, dict[Any, Swatch]], size: SwatchSize
+) -> list[Shape]:
+    """Every pair's arrows: from its bias to its trigger, and from its trigger to its level."""
+    return [
+        *_edges(
+            rules.pairs,
+            by_key["bias"],
+            by_key["trigger"],
+            lambda p: p.bias,
+            lambda p: p.trigger,
+            size.port_span,
+        ),
+        *_edges(
+            rules.pairs,
+            by_key["trigger"],
+            by_key["afterimage"],
+            lambda p: p.trigger,
+            lambda p: p.rank,
+            size.port_span,
+        ),
+    ]
+
+
 def diagram(rules: RuleSet) -> Scene:
     """The rule set's diagram as a scene of swatches, labels and arrows."""
     count = max(len(rules.bias_intensities), len(rules.trigger_intensities), rules.levels)
@@ -362,32 +401,7 @@ def diagram(rules: RuleSet) -> Scene:
         ),
     }
     by_key = {name: {s.key: s for s in swatches} for name, swatches in columns.items()}
-    shapes: list[Shape] = [
-        Text(WIDTH / 2, 30 + k * TITLE_LINE, line, TITLE_SIZE) for k, line in enumerate(title)
-    ]
-    shapes.append(Text(WIDTH / 2, 56 + down, classification(properties(rules)), 14, MUTED))
-    for name, letter, words in (
-        ("bias", "B", "bias"),
-        ("trigger", "T", "trigger"),
-        ("afterimage", "A", "afterimage"),
-    ):
-        shapes.append(Text(COLUMN_X[name], 92 + down, f"{letter}  {words}", 15))
-    shapes += _edges(
-        rules.pairs,
-        by_key["bias"],
-        by_key["trigger"],
-        lambda p: p.bias,
-        lambda p: p.trigger,
-        size.port_span,
-    )
-    shapes += _edges(
-        rules.pairs,
-        by_key["trigger"],
-        by_key["afterimage"],
-        lambda p: p.trigger,
-        lambda p: p.rank,
-        size.port_span,
-    )
+    shapes = _header(rules, title, down) + _pair_arrows(rules, by_key, size)
     for swatches in columns.values():
         for swatch in swatches:
             shapes += _swatch_shapes(swatch, size)
