@@ -239,6 +239,26 @@ def _ft_points(ops: Sequence[PenOp]) -> tuple[list[Point], list[int], list[int]]
     return points, tags, ends
 
 
+def _pen_render(
+    ops: Sequence[PenOp], width: int, height: int, transform: Transform, even_odd: bool
+) -> Bytes:
+    """FreeTypePen's own rendering, for the ops :func:`_ft_points` cannot turn into points."""
+    pen = FreeTypePen(None)
+    replayRecording(list(ops), pen)
+    buffer, _ = pen.buffer(width=width, height=height, transform=transform, evenOdd=even_odd)
+    return np.frombuffer(buffer, dtype=np.uint8).reshape(height, width)
+
+
+def _ft_positions(points: Sequence[Point], transform: Transform) -> np.ndarray[Any, Any]:
+    """The points transformed and in FreeType's 26.6 fixed point, rounded as FreeTypePen does."""
+    xy = np.asarray(points, dtype=np.float64)
+    xx, xy_, yx, yy, dx, dy = transform
+    moved = np.empty_like(xy)
+    moved[:, 0] = xx * xy[:, 0] + yx * xy[:, 1] + dx
+    moved[:, 1] = xy_ * xy[:, 0] + yy * xy[:, 1] + dy
+    return np.ascontiguousarray(np.floor(moved * 64 + 0.5), dtype=_POSITIONS)
+
+
 def _ft_render(
     ops: Sequence[PenOp], width: int, height: int, transform: Transform, even_odd: bool
 ) -> Bytes:
@@ -248,19 +268,11 @@ def _ft_render(
     up) and FreeType's rasteriser are the same, so the pixels are."""
     found = _ft_points(ops)
     if found is None:
-        pen = FreeTypePen(None)
-        replayRecording(list(ops), pen)
-        buffer, _ = pen.buffer(width=width, height=height, transform=transform, evenOdd=even_odd)
-        return np.frombuffer(buffer, dtype=np.uint8).reshape(height, width)
+        return _pen_render(ops, width, height, transform, even_odd)
     points, tags, ends = found
     bitmap_buffer = ctypes.create_string_buffer(width * height)
     if points:
-        xy = np.asarray(points, dtype=np.float64)
-        xx, xy_, yx, yy, dx, dy = transform
-        moved = np.empty_like(xy)
-        moved[:, 0] = xx * xy[:, 0] + yx * xy[:, 1] + dx
-        moved[:, 1] = xy_ * xy[:, 0] + yy * xy[:, 1] + dy
-        positions = np.ascontiguousarray(np.floor(moved * 64 + 0.5), dtype=_POSITIONS)
+        positions = _ft_positions(points, transform)
         outline = FT_Outline(
             ctypes.c_short(len(ends)),
             ctypes.c_short(len(points)),
