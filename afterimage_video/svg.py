@@ -615,9 +615,8 @@ def _choice(value: str, allowed: dict[str, str], where: str, what: str) -> str:
     return allowed[value]
 
 
-def _cascade(parent: _Style, declared: dict[str, str], where: str) -> _Style:
-    """The element's style: its declarations, the parent's value where it has none or 'inherit'."""
-    given = {k: v for k, v in declared.items() if k in INHERITED and v not in ("", "inherit")}
+def _paint_changes(parent: _Style, given: dict[str, str], where: str) -> dict[str, object]:
+    """The style's changes of colour, fill, stroke, fill rule and opacity."""
     changes: dict[str, object] = {}
     color = parent.color
     if "color" in given and given["color"].lower() != "currentcolor":
@@ -634,6 +633,12 @@ def _cascade(parent: _Style, declared: dict[str, str], where: str) -> _Style:
     for key, name in (("fill-opacity", "fill_opacity"), ("stroke-opacity", "stroke_opacity")):
         if key in given:
             changes[name] = _opacity(given[key], where, key)
+    return changes
+
+
+def _stroke_changes(given: dict[str, str], where: str) -> dict[str, object]:
+    """The style's changes of the stroke's width, caps, joins and painting order."""
+    changes: dict[str, object] = {}
     if "stroke-width" in given:
         width = _length(given["stroke-width"], where, "stroke-width")
         if width < 0:
@@ -654,6 +659,14 @@ def _cascade(parent: _Style, declared: dict[str, str], where: str) -> _Style:
         changes["stroke_miterlimit"] = limit[0]
     if "paint-order" in given:
         changes["stroke_first"] = _stroke_first(given["paint-order"], where)
+    return changes
+
+
+def _cascade(parent: _Style, declared: dict[str, str], where: str) -> _Style:
+    """The element's style: its declarations, the parent's value where it has none or 'inherit'."""
+    given = {k: v for k, v in declared.items() if k in INHERITED and v not in ("", "inherit")}
+    changes = _paint_changes(parent, given, where)
+    changes.update(_stroke_changes(given, where))
     if "visibility" in given:
         shown = {"visible": "visible", "hidden": "hidden", "collapse": "hidden"}
         changes["visible"] = _choice(given["visibility"], shown, where, "visibility") == "visible"
