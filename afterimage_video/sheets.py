@@ -74,6 +74,41 @@ def level_legend(levels: int) -> str:
     return f"targets: a1 black to a{levels} white, a_r as grey (r - 1)/{levels - 1}"
 
 
+def _row_height(panel_height: int) -> int:
+    """A row's label above a panel in a frame 1 px wide."""
+    return LABEL_HEIGHT + panel_height + 2
+
+
+def _sheet_size(rows: int, panel_width: int, panel_height: int) -> tuple[int, int]:
+    """Width and height of a sheet of `rows` rows of three framed panels, title and footer."""
+    width = 2 * MARGIN + 3 * (panel_width + 2) + 2 * GAP
+    row_height = _row_height(panel_height)
+    height = (
+        MARGIN + TITLE_HEIGHT + rows * row_height + (rows - 1) * ROW_GAP + FOOTER_HEIGHT + MARGIN
+    )
+    return width, height
+
+
+def _draw_row(
+    sheet: Image.Image,
+    draw: ImageDraw.ImageDraw,
+    top: int,
+    images: tuple[RGB, ...],
+    labels: tuple[str, ...],
+    font: ImageFont.FreeTypeFont | ImageFont.ImageFont,
+) -> None:
+    """One row of panels, each labelled above and framed, its top edge at `top`."""
+    panel_height, panel_width = images[0].shape[:2]
+    row_height = _row_height(panel_height)
+    for column, (image, label) in enumerate(zip(images, labels, strict=True)):
+        left = MARGIN + column * (panel_width + 2 + GAP)
+        shown = panel_label(label, panel_width + 2 + GAP - 4, font)
+        draw.text((left, top + LABEL_HEIGHT / 2 - 2), shown, INK, font, "lm")
+        frame = (left, top + LABEL_HEIGHT, left + panel_width + 1, top + row_height - 1)
+        draw.rectangle(frame, outline=FRAME)
+        sheet.paste(Image.fromarray(image, mode="RGB"), (left + 1, top + LABEL_HEIGHT + 1))
+
+
 def contact_sheet(content: SheetContent, crop: tuple[int, int] | None = None) -> RGB:
     """The sheet as one RGB image."""
     full_height, full_width = content.bias.shape[:2]
@@ -88,17 +123,7 @@ def contact_sheet(content: SheetContent, crop: tuple[int, int] | None = None) ->
         for trigger, target in zip(content.triggers, content.targets, strict=True)
     ]
     panel_height, panel_width = rows[0][0].shape[:2]
-    width = 2 * MARGIN + 3 * (panel_width + 2) + 2 * GAP
-    row_height = LABEL_HEIGHT + panel_height + 2
-    height = (
-        MARGIN
-        + TITLE_HEIGHT
-        + len(rows) * row_height
-        + (len(rows) - 1) * ROW_GAP
-        + FOOTER_HEIGHT
-        + MARGIN
-    )
-    sheet = Image.new("RGB", (width, height), BACKGROUND)
+    sheet = Image.new("RGB", _sheet_size(len(rows), panel_width, panel_height), BACKGROUND)
     draw = ImageDraw.Draw(sheet)
     title_font = ImageFont.load_default(size=18)
     label_font = ImageFont.load_default(size=15)
@@ -106,14 +131,8 @@ def contact_sheet(content: SheetContent, crop: tuple[int, int] | None = None) ->
     top = MARGIN + TITLE_HEIGHT
     for k, images in enumerate(rows, 1):
         labels = (_bias_label(k, len(rows)), f"trigger {k}", f"target {k}")
-        for column, (image, label) in enumerate(zip(images, labels, strict=True)):
-            left = MARGIN + column * (panel_width + 2 + GAP)
-            shown = panel_label(label, panel_width + 2 + GAP - 4, label_font)
-            draw.text((left, top + LABEL_HEIGHT / 2 - 2), shown, INK, label_font, "lm")
-            frame = (left, top + LABEL_HEIGHT, left + panel_width + 1, top + row_height - 1)
-            draw.rectangle(frame, outline=FRAME)
-            sheet.paste(Image.fromarray(image, mode="RGB"), (left + 1, top + LABEL_HEIGHT + 1))
-        top += row_height + ROW_GAP
+        _draw_row(sheet, draw, top, images, labels, label_font)
+        top += _row_height(panel_height) + ROW_GAP
     footer = level_legend(content.levels)
     if crop is not None:
         footer += f"; middle {crop[0]}x{crop[1]} px of the {full_width}x{full_height} images"
