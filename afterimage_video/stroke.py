@@ -28,7 +28,6 @@ MAX_PIECES = 64
 KAPPA = 0.5522847498307936
 
 CAPS = ("butt", "round", "square")
-JOINS = ("miter", "round", "bevel")
 
 
 @dataclass(frozen=True)
