@@ -10,25 +10,16 @@ import sys
 import time
 from pathlib import Path
 
-import imageio_ffmpeg
 import pytest
+from videotools import ffmpeg_failing_at_mux
 
 SHORT = ["--fps", "10", "--bias-seconds", "1", "--trigger-seconds", "1"]
 
 
 def failing_mux_ffmpeg(folder: Path) -> Path:
     """An ffmpeg that encodes for real but cannot mux: it complains about its output file."""
-    real = imageio_ffmpeg.get_ffmpeg_exe()
-    script = folder / "ffmpeg"
-    script.write_text(
-        "#!/bin/sh\n"
-        "for last; do :; done\n"
-        'case " $* " in *" -movflags "*)'
-        ' echo "Error opening output $last: Read-only file system" >&2; exit 1;; esac\n'
-        f'exec "{real}" "$@"\n'
-    )
-    script.chmod(0o755)
-    return script
+    complaint = 'echo "Error opening output $last: Read-only file system" >&2; exit 1'
+    return ffmpeg_failing_at_mux(folder, complaint)
 
 
 def error_line(err: str) -> str:

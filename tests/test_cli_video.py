@@ -10,12 +10,11 @@ import sys
 import time
 from pathlib import Path
 
-import imageio_ffmpeg
 import numpy as np
 import pytest
 from errorlines import the_error_line
 from PIL import Image
-from videotools import away_from_crosshair, cell_centres, decode
+from videotools import away_from_crosshair, cell_centres, decode, ffmpeg_failing_at_mux
 
 from afterimage_video.cli import main
 from afterimage_video.grid import Geometry
@@ -137,16 +136,7 @@ def test_a_missing_preset_is_named(tmp_path: Path, capsys: pytest.CaptureFixture
 
 def fake_ffmpeg(folder: Path) -> Path:
     """An ffmpeg that encodes for real but, when muxing, writes half a file and hangs."""
-    real = imageio_ffmpeg.get_ffmpeg_exe()
-    script = folder / "ffmpeg"
-    script.write_text(
-        "#!/bin/sh\n"
-        "for last; do :; done\n"
-        'case " $* " in *" -movflags "*) printf partial > "$last"; exec sleep 60;; esac\n'
-        f'exec "{real}" "$@"\n'
-    )
-    script.chmod(0o755)
-    return script
+    return ffmpeg_failing_at_mux(folder, 'printf partial > "$last"; exec sleep 60')
 
 
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])

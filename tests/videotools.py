@@ -134,3 +134,18 @@ def build_block_font(path: Path) -> Path:
     builder.setupPost()
     builder.save(str(path))
     return path
+
+
+def ffmpeg_failing_at_mux(folder: Path, when_muxing: str) -> Path:
+    """An ffmpeg that encodes for real but, when muxing (the run with -movflags, whose
+    last argument is the output), runs the shell command `when_muxing` instead."""
+    real = imageio_ffmpeg.get_ffmpeg_exe()
+    script = folder / "ffmpeg"
+    script.write_text(
+        "#!/bin/sh\n"
+        "for last; do :; done\n"
+        f'case " $* " in *" -movflags "*) {when_muxing};; esac\n'
+        f'exec "{real}" "$@"\n'
+    )
+    script.chmod(0o755)
+    return script
