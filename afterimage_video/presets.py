@@ -411,6 +411,8 @@ def load_preset(path: Path) -> Preset:
         known = ", ".join(sorted(_KEYS))
         raise _fail(path, unknown[0], f"unknown key; a preset has {known}")
     title = preset_title(path)
+    if not isinstance(document.get("description", ""), str):
+        raise _fail(path, "description", "give a description as a string")
     rules, rules_file = _rules(document.get("rules"), path)
     bias = document.get("bias_seconds")
     options = SequenceOptions(

@@ -101,6 +101,7 @@ def test_command_line_values_override_the_preset_and_only_those() -> None:
         ('order = "backwards"', "'order'"),
         ('size = "big"', "'size'"),
         ('format = "avi"', "'format'"),
+        ("description = 3", "'description': give a description as a string"),
         (
             'rules = "f9"',
             "'rules': 'f9' is neither one of f1, f2, f3, f4, f5, f6 nor a rule-set file",
