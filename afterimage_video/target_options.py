@@ -259,7 +259,9 @@ def _add_target_settings(parser: argparse.ArgumentParser) -> None:
         type=parse_level,
         metavar="N",
         help="level of the cells outside the shape for --text/--svg/--image/--grid"
-        " (default 1; for text the rule set's most ambiguous level, a2 for f3)",
+        " (default: for words the rule set's most ambiguous level, a2 for f3; for an"
+        " SVG its background rectangle's, for a bitmap its edge's, else the best level"
+        " no shape takes; a1 for grids)",
     )
     add(
         "--thresholds",

@@ -78,6 +78,19 @@ def test_the_help_names_fit_cells(capsys: pytest.CaptureFixture[str]) -> None:
     assert "--fit cells|N" in capsys.readouterr().out
 
 
+def test_the_help_gives_the_background_level_each_kind_of_shape_takes(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["render", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    start = text.index("--background-level N level")
+    said = text[start : text.index("--thresholds T,... --image")]
+    for default in ("most ambiguous level", "background rectangle", "edge", "a1 for grids"):
+        assert default in said
+    assert "default 1;" not in said
+
+
 def test_options_apply_to_their_kinds() -> None:
     args = build_parser().parse_args(
         [
