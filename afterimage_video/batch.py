@@ -192,7 +192,8 @@ def export_presets(
     total = len(presets)
     up_to_date = sum(outcome.status == "up to date" for outcome in settled)
     unreadable = len(settled) - up_to_date
-    summary = f"{total} presets -> {directory}/: {len(todo)} to render with {jobs} jobs,"
+    workers = f"{jobs} job" if jobs == 1 else f"{jobs} jobs"
+    summary = f"{total} presets -> {directory}/: {len(todo)} to render with {workers},"
     summary += f" {up_to_date} up to date"
     report(summary + (f", {unreadable} that cannot be read" if unreadable else ""))
     outcomes: list[Outcome] = []

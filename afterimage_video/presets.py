@@ -149,6 +149,27 @@ def check_sequence(options: SequenceOptions, fmt: str | None, sources: Sources) 
         raise InputError(message)
     if options.targets and fmt is not None:
         _check_timing(options, len(options.targets), fmt, sources)
+    if fmt is not None:
+        _check_quality(options, fmt, sources)
+
+
+def _check_quality(options: SequenceOptions, fmt: str, sources: Sources) -> None:
+    """A crf or profile that the output would not use is refused: silently ignored, it
+    would promise a quality that the file does not have."""
+    if fmt == "gif" and options.profile is not None:
+        message = (
+            f"{sources('profile')}: a profile is for MP4 output; this writes a GIF, exact by itself"
+        )
+        raise InputError(message)
+    if fmt == "gif" and options.crf is not None:
+        message = f"{sources('crf')}: crf is for MP4 output; this writes a GIF, exact by itself"
+        raise InputError(message)
+    if options.profile == "exact" and options.crf is not None:
+        message = (
+            f"{sources('crf')}: crf is for the browser profile; the exact profile"
+            f" ({sources('profile')}) is lossless, its decoded pixels equal to the stills"
+        )
+        raise InputError(message)
 
 
 def _viewing_source(named: str, viewing: Viewing) -> str:

@@ -171,3 +171,12 @@ def test_an_output_folder_under_a_file_is_one_error_before_any_work(
         f"afterimage-video: error: {blocker}: is a file, not a folder; it cannot hold an output"
     ]
     assert blocker.read_text() == "kept"
+
+
+@pytest.mark.parametrize(("jobs", "said"), [(1, "with 1 job,"), (2, "with 2 jobs,")])
+def test_the_summary_line_counts_the_jobs(
+    folder: Path, tmp_path: Path, jobs: int, said: str
+) -> None:
+    lines: list[str] = []
+    export_presets(sorted(folder.glob("*.toml")), tmp_path / "v", jobs, False, lines.append)
+    assert lines[0] == f"2 presets -> {tmp_path / 'v'}/: 2 to render {said} 0 up to date"

@@ -97,6 +97,7 @@ def test_loop_repeats_an_mp4_sequence(tmp_path: Path, block_font: Path) -> None:
         (["--loop", "0"], "cannot loop forever"),
         (["--size", "161x120"], "even width and height"),
         (["--crf", "99"], "crf 99"),
+        (["--profile", "exact", "--crf", "10"], "--crf: crf is for the browser profile"),
     ],
 )
 def test_bad_video_options_exit_2_and_leave_existing_outputs_alone(
@@ -164,3 +165,25 @@ def test_an_interrupted_render_leaves_no_partial_file_and_the_old_output(
     assert err == expected
     assert sorted(p.name for p in out_dir.iterdir()) == ["clip.mp4"]
     assert out.read_bytes() == b"earlier good output"
+
+
+@pytest.mark.parametrize(
+    ("extra", "complaint"),
+    [
+        (["--crf", "10"], "--crf: crf is for MP4 output; this writes a GIF"),
+        (["--profile", "browser"], "--profile: a profile is for MP4 output; this writes a GIF"),
+    ],
+)
+def test_mp4_quality_options_for_a_gif_are_refused(
+    tmp_path: Path,
+    block_font: Path,
+    capsys: pytest.CaptureFixture[str],
+    extra: list[str],
+    complaint: str,
+) -> None:
+    out = tmp_path / "out.gif"
+    with pytest.raises(SystemExit) as caught:
+        main(["render", *text_args(block_font, "hi"), *SMALL, *SHORT, *extra, "-o", str(out)])
+    assert caught.value.code == 2
+    assert complaint in the_error_line(capsys.readouterr().err)
+    assert list(tmp_path.iterdir()) == []
