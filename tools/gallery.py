@@ -59,6 +59,11 @@ def main() -> None:
         "render", *words, "--rules", "f6", "--seed", str(SEED), *text_options,
         "--sheet", str(out / "f6-hello-world-sheet.png"), "--sheet-crop", args.crop,
     )  # fmt: skip
+    # A word too wide for the grid in regular letters, drawn with narrow ones.
+    run(
+        "render", "--text", "window", "--rules", "f6", "--seed", str(SEED), *text_options,
+        "--sheet", str(out / "window-f6-sheet.png"),
+    )  # fmt: skip
     # Shapes beyond words: Video Example II's symbol on a pattern, an SVG logo, and a
     # three-tone drawing driving f3's three levels.
     run(
