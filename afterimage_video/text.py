@@ -206,24 +206,56 @@ def _rank(character: str) -> int:
     return len(NARROWING_ORDER) if found < 0 else found
 
 
-def narrowing_order(word: str, names: tuple[str, ...], font: TTFont) -> tuple[int, ...]:
-    """Positions of the letters that have a narrower alternate, in the order they go narrow.
+def narrowing_order(
+    word: str, names: tuple[str, ...], font: TTFont, boxes: _InkBoxes
+) -> tuple[int, ...]:
+    """Positions of the letters whose alternate narrows the word, in the order they go narrow.
 
     The greatest saving goes first (m and w save two columns), so the fewest
     letters change; equal savings go by NARROWING_ORDER, then left to right.
     """
+    savings = ink_savings(names, font, boxes)
+    return tuple(sorted(savings, key=lambda i: (-savings[i], _rank(word[i]), i)))
+
+
+def ink_savings(names: tuple[str, ...], font: TTFont, boxes: _InkBoxes) -> dict[int, float]:
+    """How much narrower the word's ink gets, in font units, with each letter alone narrow.
+
+    The ink spans from the first inked glyph's left edge to the last one's
+    right edge, so a letter between them saves the difference of its advances,
+    the first one also what its ink's left edge moves, and the last one only
+    what its ink's right edge moves: its advance then only spaces nothing.
+    Letters outside (a narrow space before the first ink) save nothing, and
+    those that save nothing are left out: narrowing them would change a letter
+    for no room. With these savings additive, the best k letters are the k that
+    save most; layout measures the real fit anyway (a font with overhanging ink
+    may differ a little).
+    """
     metrics = font["hmtx"].metrics
+    inked = [i for i, name in enumerate(names) if boxes.glyph(name) is not None]
     savings = {}
     for i, name in enumerate(names):
         narrow = name + NARROW_SUFFIX
-        if narrow in metrics and metrics[narrow][0] < metrics[name][0]:
-            savings[i] = metrics[name][0] - metrics[narrow][0]
-    return tuple(sorted(savings, key=lambda i: (-savings[i], _rank(word[i]), i)))
+        if not inked or narrow not in metrics or not inked[0] <= i <= inked[-1]:
+            continue
+        regular_box, narrow_box = boxes.glyph(name), boxes.glyph(narrow)
+        saving = 0.0 if i == inked[-1] else float(metrics[name][0] - metrics[narrow][0])
+        if i in (inked[0], inked[-1]):
+            if regular_box is None or narrow_box is None:
+                continue
+            if i == inked[0]:
+                saving += narrow_box[0] - regular_box[0]
+            if i == inked[-1]:
+                saving += regular_box[2] - narrow_box[2]
+        if saving > 0:
+            savings[i] = saving
+    return savings
 
 
 def narrowed(names: tuple[str, ...], positions: tuple[int, ...]) -> tuple[str, ...]:
     """The names with the narrow alternate at the given positions."""
-    return tuple(n + NARROW_SUFFIX if i in positions else n for i, n in enumerate(names))
+    chosen = frozenset(positions)  # a set: a long word would otherwise cost n x k
+    return tuple(n + NARROW_SUFFIX if i in chosen else n for i, n in enumerate(names))
 
 
 def _draw_run(run: Run, glyph_set: Any, pen: Any) -> None:
@@ -291,9 +323,10 @@ class _WordGlyphs:
     def load(cls, word: str, font_path: Path, letter_height: float) -> _WordGlyphs:
         font = load_font(font_path)
         names = glyph_names(word, font, font_path)
-        order = narrowing_order(word, names, font)
+        boxes = _InkBoxes(font.getGlyphSet(), {})
+        order = narrowing_order(word, names, font, boxes)
         cells_per_unit = letter_height / cap_height(font, font_path)
-        return cls(font, names, order, cells_per_unit, _InkBoxes(font.getGlyphSet(), {}))
+        return cls(font, names, order, cells_per_unit, boxes)
 
     def run(self, positions: tuple[int, ...]) -> Run:
         """The glyph run with the letters at `positions` narrow."""
@@ -360,16 +393,20 @@ def fewest_narrow(
     """The shortest start of `order` whose letters, narrow, make the word fit; None if none.
 
     `cells_with` gives the word's columns and rows with the letters at those
-    positions narrow. The narrowest form is tried first, so a word that does
-    not fit at all costs two measurements, not one for every letter.
+    positions narrow. Every letter of `order` narrows the word, so the longer
+    the start the narrower the word: a binary search finds the shortest in
+    log2(letters) measurements, and a word that does not fit at all costs one.
     """
     if not box_fits(*cells_with(order), geometry, offset):
         return None
-    return next(
-        order[:k]
-        for k in range(len(order) + 1)
-        if box_fits(*cells_with(order[:k]), geometry, offset)
-    )
+    low, high = 0, len(order)  # order[:high] fits; every start shorter than low does not
+    while low < high:
+        middle = (low + high) // 2
+        if box_fits(*cells_with(order[:middle]), geometry, offset):
+            high = middle
+        else:
+            low = middle + 1
+    return order[:high]
 
 
 def word_coverage(

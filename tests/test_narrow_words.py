@@ -3,18 +3,21 @@
 from __future__ import annotations
 
 import itertools
+import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from afterimage_video import fontbuild
+from afterimage_video.fit import NO_OFFSET
 from afterimage_video.grid import Geometry
 from afterimage_video.text import (
     DEFAULT_LETTER_HEIGHT,
     NARROW_SUFFIX,
     Layout,
     WordMisfitError,
+    fewest_narrow,
     grid_font_path,
     layout_word,
     load_font,
@@ -170,3 +173,65 @@ def test_the_cli_notes_the_narrowed_letters(run_cli, tmp_path: Path) -> None:  #
     ]
     status, _, err = run_cli("render", "--text", "hello", "-o", tmp_path / "h.json")
     assert (status, err) == (0, "")
+
+
+def rows_of(pattern: str) -> str:
+    """A glyph's rows: the pattern above the baseline, nothing in the descender."""
+    blank = "." * len(pattern)
+    return "\n".join([pattern] * fontbuild.ROWS_ABOVE + [blank] * fontbuild.ROWS_BELOW)
+
+
+@pytest.fixture(scope="module")
+def spaced_font(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """'a' 3 cells wide (narrow 2) and a space of 4 cells (narrow 1): the space saves most."""
+    source = "\n\n".join(
+        [
+            f"char a\n{rows_of('###')}",
+            f"char a narrow\n{rows_of('##')}",
+            f"char space\n{rows_of('....')}",
+            f"char space narrow\n{rows_of('.')}",
+        ]
+    )
+    path = tmp_path_factory.mktemp("spaced") / "spaced.ttf"
+    path.write_bytes(fontbuild.build_font(source))
+    return path
+
+
+@pytest.mark.parametrize("word", ["aa ", " aa", "  aa  "])
+def test_a_narrow_space_outside_the_ink_is_not_counted_as_room(
+    word: str, spaced_font: Path
+) -> None:
+    # "aa" takes 7 columns (3 + 1 + 3); the grid has 6. The spaces around it save
+    # the most advance but no ink: one narrow 'a' is the fewest.
+    layout = layout_word(word, Geometry(150, 300, 25), spaced_font, 10.0)
+    assert [word[i] for i in layout.narrowed] == ["a"]
+
+
+def test_a_narrow_space_inside_the_word_makes_room(spaced_font: Path) -> None:
+    # "a a" takes (3 + 1) + (4 + 1) + 3 = 12 columns, 9 with the space narrow: 10 fit.
+    layout = layout_word("a a", Geometry(250, 300, 25), spaced_font, 10.0)
+    assert layout.narrowed == (1,)
+
+
+def test_the_search_for_the_fewest_takes_few_measurements() -> None:
+    measured: list[int] = []
+
+    def cells_with(positions: tuple[int, ...]) -> tuple[int, int]:
+        measured.append(len(positions))
+        return 10_000 - len(positions), 10  # every narrow letter saves a column
+
+    order = tuple(range(4000))
+    wide = Geometry(8192, 600, 1)  # 8192 columns: 1808 letters must go narrow
+    fewest = fewest_narrow(cells_with, order, wide, NO_OFFSET)
+    assert fewest is not None and len(fewest) == 10_000 - 8192
+    assert len(measured) <= 14  # log2(4000) + 2, not one for every letter
+
+
+def test_a_long_word_is_narrowed_quickly() -> None:
+    # 1600 letters in 9688 columns, 1496 of them narrow to fit 8192: measured a few
+    # times, not once for every letter (that took 20 s).
+    word = ("abdeghknopqrsuvxyz" * 100)[:1600]
+    started = time.perf_counter()
+    layout = layout_word(word, Geometry(8192, 600, 1), grid_font_path(), 10.0)
+    assert len(layout.narrowed) == 1496
+    assert time.perf_counter() - started < 5
