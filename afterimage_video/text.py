@@ -74,11 +74,14 @@ class Layout:
         if not self.narrowed:
             return None
         letters = ", ".join(word[i] for i in self.narrowed)
-        count = len(self.narrowed)
         return (
-            f"text {word!r}: {count} {'letter' if count == 1 else 'letters'} ({letters}) drawn"
+            f"text {word!r}: {_letters(len(self.narrowed))} ({letters}) drawn"
             f" narrow to fit the grid; in regular letters it needs {self.regular_columns} columns"
         )
+
+
+def _letters(count: int) -> str:
+    return f"{count} {'letter' if count == 1 else 'letters'}"
 
 
 @dataclass(frozen=True)
@@ -372,7 +375,11 @@ def layout_word(
     if width > geometry.columns or height > geometry.rows:
         misfit = Misfit(word, width, height, letter_height, geometry, offset, bool(positions))
         raise WordMisfitError(misfit)
-    left, top = box_origin(width, height, geometry, offset, f"text {word!r}", OFF_GRID_HINT)
+    # The box is off the grid only when every letter that can narrow did, and it counts
+    # them narrow: say so, or the user sees fewer columns than the README gives the word.
+    narrow = f" even with {_letters(len(positions))} narrow" if positions else ""
+    what = f"text {word!r}{narrow}"
+    left, top = box_origin(width, height, geometry, offset, what, OFF_GRID_HINT)
     return Layout(
         glyphs=run,
         cells_per_unit=glyphs.cells_per_unit,

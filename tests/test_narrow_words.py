@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from afterimage_video import fontbuild
+from afterimage_video.errors import FitError
 from afterimage_video.fit import NO_OFFSET
 from afterimage_video.grid import Geometry
 from afterimage_video.text import (
@@ -235,3 +236,14 @@ def test_a_long_word_is_narrowed_quickly() -> None:
     layout = layout_word(word, Geometry(8192, 600, 1), grid_font_path(), 10.0)
     assert len(layout.narrowed) == 1496
     assert time.perf_counter() - started < 5
+
+
+def test_an_offset_past_the_edge_counts_the_word_with_its_letters_narrow() -> None:
+    with pytest.raises(FitError) as raised:
+        layout_word("window", PAPER, grid_font_path(), 10.0, (1, 0))
+    message = str(raised.value)
+    assert message.startswith(
+        "text 'window' even with 5 letters narrow takes 31 x 10 cells (columns x rows) at offset 1,0"
+        " and reaches past the grid of 32 x 24 cells"
+    )
+    assert message.endswith("use a smaller --offset, a shorter word or a smaller --letter-height")
