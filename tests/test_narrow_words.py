@@ -243,7 +243,7 @@ def test_an_offset_past_the_edge_counts_the_word_with_its_letters_narrow() -> No
         layout_word("window", PAPER, grid_font_path(), 10.0, (1, 0))
     message = str(raised.value)
     assert message.startswith(
-        "text 'window' even with 5 letters narrow takes 31 x 10 cells (columns x rows) at offset 1,0"
-        " and reaches past the grid of 32 x 24 cells"
+        "text 'window' even with 5 letters narrow takes 31 x 10 cells (columns x rows) at"
+        " offset 1,0 and reaches past the grid of 32 x 24 cells"
     )
     assert message.endswith("use a smaller --offset, a shorter word or a smaller --letter-height")
