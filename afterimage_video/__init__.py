@@ -82,3 +82,9 @@ def __getattr__(name: str) -> Any:
         message = f"module 'afterimage_video' has no attribute {name!r}"
         raise AttributeError(message)
     return getattr(importlib.import_module(f".{home}", __name__), name)
+
+
+def __dir__() -> list[str]:
+    # The public names are not in the module's namespace until first used: list them,
+    # so that dir(), help() and completion in an interactive session show them.
+    return sorted({*globals(), *__all__})

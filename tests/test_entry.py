@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import builtins
+import pydoc
 import subprocess
 import sys
 from typing import Any
@@ -49,3 +50,29 @@ def test_an_unknown_name_is_an_attribute_error() -> None:
 
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         _ = afterimage_video.nope  # type: ignore[attr-defined]
+
+
+def test_dir_and_help_list_the_public_names() -> None:
+    import afterimage_video
+
+    assert set(afterimage_video.__all__) <= set(dir(afterimage_video))
+    text = pydoc.plain(pydoc.render_doc(afterimage_video))
+    assert "render(settings" in text and "class Geometry" in text
+
+
+def test_star_import_gives_every_public_name() -> None:
+    code = "from afterimage_video import *\nprint(callable(render), Geometry().square)\n"
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.stdout == "True 25\n"
+
+
+def test_python_m_runs_the_command_line() -> None:
+    result = subprocess.run(
+        [sys.executable, "-m", "afterimage_video", "--version"], capture_output=True, text=True
+    )
+    assert (result.returncode, result.stdout.split()[0]) == (0, "afterimage-video")
+    result = subprocess.run(
+        [sys.executable, "-m", "afterimage_video"], capture_output=True, text=True
+    )
+    assert result.returncode == 2
+    assert result.stderr.splitlines()[-1].startswith("afterimage-video: error: ")
