@@ -37,6 +37,8 @@ from .presets import (
     preset_files,
     preset_title,
     render_settings,
+    unused_note,
+    unused_preset_quality,
     video_request,
 )
 from .rules import BUILTIN_RULE_SETS, RuleSet, resolve_rule_set
@@ -321,8 +323,9 @@ def options_from_args(args: argparse.Namespace) -> SequenceOptions:
     )
 
 
-def combined_options(args: argparse.Namespace) -> SequenceOptions:
-    """The preset's options (if one is named) overridden by those given, checked together.
+def combined_options(args: argparse.Namespace) -> tuple[SequenceOptions, tuple[str, ...]]:
+    """The preset's options (if one is named) overridden by those given, checked together,
+    and notes on the preset's keys that the command line left unused.
 
     Target settings given (--font, --fit, ...) apply to the command line's
     targets or, when it gives none, to the preset's.
@@ -330,13 +333,16 @@ def combined_options(args: argparse.Namespace) -> SequenceOptions:
     given = options_from_args(args)
     preset = None if args.preset is None else load_preset(find_preset(args.preset))
     base = SequenceOptions() if preset is None else preset.options
+    fmt = None if args.output is None else FORMATS.get(args.output.suffix.lower())
+    unused = unused_preset_quality(base, given, fmt)
+    notes = tuple(unused_note(preset.path, base, key, fmt) for key in unused if preset)
+    base = replace(base, **dict.fromkeys(unused))
     targets = sequence_targets(args, base.targets)
     options = replace(overlay(base, given), targets=targets or None)
-    named = {} if preset is None else dict(Sources.of_preset(preset.path, preset.options).named)
+    named = {} if preset is None else dict(Sources.of_preset(preset.path, base).named)
     named.update({name: flag for name, flag in FLAGS.items() if getattr(given, name) is not None})
-    fmt = None if args.output is None else FORMATS.get(args.output.suffix.lower())
     check_sequence(options, fmt, Sources(named))
-    return options
+    return options, notes
 
 
 def run_render(args: argparse.Namespace) -> None:
@@ -344,12 +350,12 @@ def run_render(args: argparse.Namespace) -> None:
         message = "nothing to write: give -o OUT and/or --stills DIR (or --sheet SHEET.png)"
         raise InputError(message)
     crop = _sheet_crop(args)
-    options = combined_options(args)
+    options, unused = combined_options(args)
     request = replace(
         video_request(options, args.output, args.stills), sheet=args.sheet, sheet_crop=crop
     )
     settings = replace(render_settings(options), ignore_naive_model=args.ignore_naive_model)
-    notes = export(settings, request)
+    notes = (*unused, *export(settings, request))
     if options.viewing is not None:
         notes = (viewing_note(options.viewing, geometry_of(options)), *notes)
     for note in notes:

@@ -163,13 +163,10 @@ def _mp4_sequence(
     geometry, crosshair = settings.geometry, settings.crosshair
     probes = cell_centre_mask(geometry) & ~crosshair_mask(geometry, crosshair)
     video = _encoded(output, images, timeline, options, probes)
-    manifest: dict[str, Any] = {
-        "plays": timing.plays,
-        "profile": options.profile,
-        "crf": options.crf,
-    }
+    manifest: dict[str, Any] = {"plays": timing.plays, "profile": options.profile}
+    # The exact profile is lossless (qp 0): a crf there would claim a quality it has not.
     if options.profile == "browser":
-        manifest["crf_used"] = video.crfs
+        manifest |= {"crf": options.crf, "crf_used": video.crfs}
     return _Sequence(mp4_writer(video), video.notes(), manifest)
 
 

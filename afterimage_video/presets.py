@@ -172,6 +172,35 @@ def _check_quality(options: SequenceOptions, fmt: str, sources: Sources) -> None
         raise InputError(message)
 
 
+def unused_preset_quality(
+    preset: SequenceOptions, given: SequenceOptions, fmt: str | None
+) -> tuple[str, ...]:
+    """The preset's crf and profile keys that the command line's choices leave unused.
+
+    A preset made for MP4 keeps its quality keys when rendered with -o x.gif, or
+    with --profile exact: the command line chose the output, and cannot unset a
+    key, so those keys give way (with a note) instead of refusing the preset.
+    A crf or profile given on the command line is still refused where unused,
+    and so is a preset that contradicts itself (format = "gif" with crf).
+    """
+    keys: list[str] = []
+    if fmt == "gif":
+        keys += [key for key in ("profile", "crf") if getattr(given, key) is None]
+    elif given.profile == "exact" and given.crf is None:
+        keys.append("crf")
+    return tuple(key for key in keys if getattr(preset, key) is not None)
+
+
+def unused_note(path: Path, preset: SequenceOptions, key: str, fmt: str | None) -> str:
+    """Why a preset's key is left out: the output is a GIF, or the profile is exact."""
+    value = getattr(preset, key)
+    if fmt == "gif":
+        why = "is for MP4 output and is not used: -o writes a GIF, exact by itself"
+    else:
+        why = "is for the browser profile and is not used: --profile exact is lossless"
+    return f"{path}: key {key!r} ({value!r}) {why}"
+
+
 def _viewing_source(named: str, viewing: Viewing) -> str:
     """'--viewing 220@50', or "x.toml: key 'viewing' ('220@50')": where, and what it was."""
     if named.startswith("--"):

@@ -187,3 +187,83 @@ def test_mp4_quality_options_for_a_gif_are_refused(
     assert caught.value.code == 2
     assert complaint in the_error_line(capsys.readouterr().err)
     assert list(tmp_path.iterdir()) == []
+
+
+def mp4_preset(tmp_path: Path, block_font: Path, extra: str = "") -> Path:
+    """A preset made for the browser MP4: it sets the profile and a crf."""
+    preset = tmp_path / "clip.toml"
+    preset.write_text(
+        'title = "a clip"\nformat = "mp4"\nprofile = "browser"\ncrf = 20\n'
+        f"size = [160, 120]\nsquare = 10\nblur = 5\nfps = 10\nbias_seconds = 1\n{extra}"
+        f'trigger_seconds = [0.5]\n[[targets]]\ntext = "hi"\nfont = "{block_font}"\n'
+        "letter_height = 5\n",
+        encoding="utf-8",
+    )
+    return preset
+
+
+def test_a_gif_from_an_mp4_preset_leaves_its_quality_keys_with_a_note(
+    tmp_path: Path, block_font: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    preset = mp4_preset(tmp_path, block_font)
+    out = tmp_path / "clip.gif"
+    assert main(["render", str(preset), "-o", str(out)]) == 0
+    assert capsys.readouterr().err.splitlines() == [
+        f"afterimage-video: note: {preset}: key 'profile' ('browser') is for MP4 output and is"
+        " not used: -o writes a GIF, exact by itself",
+        f"afterimage-video: note: {preset}: key 'crf' (20.0) is for MP4 output and is not used:"
+        " -o writes a GIF, exact by itself",
+    ]
+    manifest = json.loads(out.with_suffix(".json").read_text())
+    assert manifest["format"] == "gif" and "crf" not in manifest
+
+
+def test_the_exact_profile_on_the_command_line_leaves_a_presets_crf_with_a_note(
+    tmp_path: Path, block_font: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    preset = mp4_preset(tmp_path, block_font)
+    out = tmp_path / "clip.mp4"
+    assert main(["render", str(preset), "--profile", "exact", "-o", str(out)]) == 0
+    assert capsys.readouterr().err.splitlines() == [
+        f"afterimage-video: note: {preset}: key 'crf' (20.0) is for the browser profile and is"
+        " not used: --profile exact is lossless",
+    ]
+    manifest = json.loads(out.with_suffix(".json").read_text())
+    # Lossless (qp 0): a crf in the manifest would claim a quality it does not have.
+    assert manifest["profile"] == "exact" and "crf" not in manifest
+
+
+@pytest.mark.parametrize(
+    ("extra", "complaint"),
+    [
+        (["--crf", "10"], "--crf: crf is for MP4 output; this writes a GIF"),
+        (["--profile", "browser"], "--profile: a profile is for MP4 output; this writes a GIF"),
+    ],
+)
+def test_quality_options_given_for_a_gif_are_refused_with_a_preset_too(
+    tmp_path: Path,
+    block_font: Path,
+    capsys: pytest.CaptureFixture[str],
+    extra: list[str],
+    complaint: str,
+) -> None:
+    preset = mp4_preset(tmp_path, block_font)
+    with pytest.raises(SystemExit) as caught:
+        main(["render", str(preset), *extra, "-o", str(tmp_path / "clip.gif")])
+    assert caught.value.code == 2
+    assert complaint in the_error_line(capsys.readouterr().err)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["clip.toml"]
+
+
+def test_a_gif_preset_with_a_crf_contradicts_itself_and_is_refused(
+    tmp_path: Path, block_font: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    preset = mp4_preset(tmp_path, block_font)
+    preset.write_text(
+        preset.read_text().replace('format = "mp4"\nprofile = "browser"\n', 'format = "gif"\n')
+    )
+    with pytest.raises(SystemExit) as caught:
+        main(["render", str(preset), "-o", str(tmp_path / "clip.mp4")])
+    assert caught.value.code == 2
+    line = the_error_line(capsys.readouterr().err)
+    assert f"{preset}: key 'crf': crf is for MP4 output; this writes a GIF" in line
