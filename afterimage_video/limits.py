@@ -89,29 +89,53 @@ PLAYS = WholeRange(
 CELLS = WholeRange("cells", 1, MAX_SIDE, f"a grid has at most {MAX_SIDE} cells a side")
 
 
+def _finite(value: float) -> bool:
+    # A TOML integer has any number of digits: math.isfinite(10**400) would overflow.
+    return isinstance(value, int) or math.isfinite(value)
+
+
+def _number_text(value: float) -> str:
+    """%g of a TOML number; an integer beyond a float's range in decimal."""
+    return fraction_text(Fraction(value)) if isinstance(value, int) else f"{value:g}"
+
+
 def crf_problem(value: object) -> str | None:
     if isinstance(value, bool) or not isinstance(value, int | float):
         return f"crf {value!r} is not a number"
-    if not math.isfinite(value) or not 0 <= value <= MAX_CRF:
-        return f"crf {value:g} is outside 0..{MAX_CRF}, x264's quality range (lower is better)"
+    if not _finite(value) or not 0 <= value <= MAX_CRF:
+        shown = _number_text(value)
+        return f"crf {shown} is outside 0..{MAX_CRF}, x264's quality range (lower is better)"
     return None
 
 
 def letter_height_problem(value: object) -> str | None:
     if isinstance(value, bool) or not isinstance(value, int | float):
         return f"letter height {value!r} is not a number of cells"
-    if not math.isfinite(value) or not 0 < value <= MAX_LETTER_HEIGHT:
+    if not _finite(value) or not 0 < value <= MAX_LETTER_HEIGHT:
         return (
-            f"letter height {value:g} must be a number of cells more than 0 and at most"
+            f"letter height {_number_text(value)} must be a number of cells more than 0 and at most"
             f" {MAX_SIDE} (a grid has at most {MAX_SIDE} cells a side)"
         )
     return None
 
 
+def fraction_text(value: Fraction, digits: int = 6) -> str:
+    """A fraction as %g shows a float; one beyond a float's range (1e400, 1e-400) in decimal,
+    where float() would overflow or show a tiny value as 0."""
+    try:
+        shown = float(value)
+    except OverflowError:
+        shown = 0.0
+    if shown != 0 or value == 0:
+        return f"{shown:.{digits}g}"
+    return f"{(Decimal(value.numerator) / Decimal(value.denominator)).normalize():.{digits}g}"
+
+
 def dpi_problem(value: Fraction) -> str | None:
     if not 0 < value <= MAX_DPI:
         return (
-            f"pixel density {float(value):g} ppi must be more than 0 and at most {MAX_DPI} ppi"
+            f"pixel density {fraction_text(value)} ppi must be more than 0 and at most"
+            f" {MAX_DPI} ppi"
             " (a laptop has about 100 to 250, a phone about 500)"
         )
     return None
@@ -120,7 +144,7 @@ def dpi_problem(value: Fraction) -> str | None:
 def distance_problem(value: Fraction) -> str | None:
     if not 0 < value <= MAX_DISTANCE_CM:
         return (
-            f"viewing distance {float(value):g} cm must be more than 0 and at most"
+            f"viewing distance {fraction_text(value)} cm must be more than 0 and at most"
             f" {MAX_DISTANCE_CM} cm ({MAX_DISTANCE_CM // 100} m)"
         )
     return None

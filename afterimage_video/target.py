@@ -35,6 +35,7 @@ from .fit import NO_OFFSET, Offset, no_cell_hint, place_drawing
 from .grid import Geometry
 from .layer import Grid, Layer, uniform_level
 from .lightness import free_background, nearest_level
+from .limits import letter_height_problem
 from .patterns import DIRECTIONS, PATTERNS, overlay, pattern_ranks
 from .raster import paint_cells, union_bounds
 from .svg import read_svg
@@ -352,8 +353,14 @@ def _positive_int(entry: Mapping[str, Any], key: str, where: str, default: int) 
 def _letter_height(entry: Mapping[str, Any], where: str) -> float:
     value = entry.get("letter_height", DEFAULT_LETTER_HEIGHT)
     number_like = isinstance(value, int | float) and not isinstance(value, bool)
-    if not number_like or not math.isfinite(value) or value <= 0:
+    # An int is finite whatever its digits (math.isfinite(10**400) would overflow).
+    finite = isinstance(value, int) or (number_like and math.isfinite(value))
+    if not number_like or not finite or value <= 0:
         message = f"{where}: 'letter_height' must be a positive number of cells, not {value!r}"
+        raise ShapeError(message)
+    problem = letter_height_problem(value)
+    if problem is not None:  # too large for any grid, or for a float
+        message = f"{where}: 'letter_height': {problem}"
         raise ShapeError(message)
     return float(value)
 

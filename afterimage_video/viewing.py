@@ -35,7 +35,9 @@ _PAPER_CROSSHAIR = Crosshair()
 PAPER_SIZE = (_PAPER.width, _PAPER.height)
 PAPER_SQUARE = _PAPER.square
 
-_NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)"
+# Decimals as the other decimal options take them (--bias-seconds 1e1), the exponent at
+# most 3 digits: 1e999999999 would be a fraction too large to compute with.
+_NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d{1,3})?"
 _VIEWING = re.compile(rf"\s*({_NUMBER})\s*(?:@\s*({_NUMBER})\s*)?", re.ASCII)
 SYNTAX = "DPI@CM, e.g. 220@50: the display's pixels per inch, then the viewing distance in cm"
 
@@ -73,9 +75,10 @@ def viewing_problem(dpi: Fraction, distance_cm: Fraction) -> str | None:
     problem = limits.dpi_problem(dpi) or limits.distance_problem(distance_cm)
     scale = (dpi / PAPER_DPI) * (distance_cm / PAPER_DISTANCE_CM)
     if problem is None and _half_up(PAPER_SQUARE * scale) < 1:
+        shown = limits.fraction_text(scale, 3)
         problem = (
-            f"scale {float(scale):.3g} makes the paper's {PAPER_SQUARE}-px square less than"
-            f" a pixel; (DPI / {PAPER_DPI}) x (CM / {PAPER_DISTANCE_CM}) must be at least"
+            f"scale {shown} makes the paper's {PAPER_SQUARE}-px square less than a pixel;"
+            f" (DPI / {PAPER_DPI}) x (CM / {PAPER_DISTANCE_CM}) must be at least"
             f" 1/{2 * PAPER_SQUARE}"
         )
     return problem
@@ -104,12 +107,16 @@ def viewing_value(value: Any) -> Viewing | str:
     if isinstance(value, str):
         return parse_viewing(value)
     if isinstance(value, int | float) and not isinstance(value, bool):
-        if not math.isfinite(value):
+        if isinstance(value, float) and not math.isfinite(value):
             return f"{value!r} is not a pixel density"
         dpi = Fraction(Decimal(str(value)))  # 113.5 as written, not as a binary float
         distance = Fraction(PAPER_DISTANCE_CM)
         problem = viewing_problem(dpi, distance)
-        return Viewing(dpi, distance) if problem is None else f"{value!r}: {problem}"
+        # As written, but not the 400 digits of a huge TOML integer.
+        shown = (
+            repr(value) if len(repr(value)) <= limits.LONGEST_WHOLE else limits.fraction_text(dpi)
+        )
+        return Viewing(dpi, distance) if problem is None else f"{shown}: {problem}"
     return f"{value!r} is neither {SYNTAX} nor a number of dpi"
 
 

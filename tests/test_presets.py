@@ -130,6 +130,7 @@ def test_bad_preset_values_are_refused_naming_file_and_key(
         ("fps = 0", "frame rate 0 is outside 1..240"),
         ("loop = -2", "loop -2 is outside 0..65536"),
         ("crf = 100", "crf 100 is outside 0..51"),
+        (f"crf = {'9' * 400}", "crf 1e+400 is outside 0..51"),  # not a float: no overflow
         ("size = [-800, 600]", "width -800 px is outside 16..8192 px"),
         ("size = [800, 0]", "height 0 px is outside 16..8192 px"),
         ('size = "0x600"', "width 0 px is outside 16..8192 px"),

@@ -95,6 +95,8 @@ def test_entries(table: dict[str, Any], expected: object) -> None:
         ({"text": "hi", "letter_height": "big"}, "'letter_height' must be a positive number"),
         ({"text": "hi", "letter_height": True}, "'letter_height' must be a positive number"),
         ({"text": "hi", "letter_height": -1}, "'letter_height' must be a positive number"),
+        ({"text": "hi", "letter_height": 10**400}, "'letter_height': letter height 1e\\+400 must"),
+        ({"text": "hi", "letter_height": 9000}, "'letter_height': letter height 9000 must be"),
         ({"text": "hi", "level": 2.5}, "'level' must be a whole number"),
         ({"text": 3}, "'text' must be a string"),
         ({"text": "hi", "font": 7}, "'font' must be a non-empty string"),

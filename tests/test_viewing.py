@@ -294,6 +294,8 @@ def test_the_preset_key_round_trips_and_matches_the_option(tmp_path: Path) -> No
         ("viewing = [98, 60]", "key 'viewing': [98, 60] is neither DPI@CM"),
         ("viewing = nan", "key 'viewing': nan is not a pixel density"),
         ("viewing = 1e6", "key 'viewing': 1000000.0: pixel density 1e+06 ppi must be"),
+        (f"viewing = {'9' * 400}", "key 'viewing': 1e+400: pixel density 1e+400 ppi must be"),
+        ('viewing = "1e400"', "key 'viewing': 1e400: pixel density 1e+400 ppi must be"),
         (
             'viewing = "196@60"\nsquare = 10',
             "key 'viewing' ('196@60'): blur 26 is larger than square 10 (",
@@ -321,3 +323,24 @@ def test_an_exported_preset_records_its_viewing_beside_the_preset_keys(tmp_path:
     assert manifest["viewing"]["dpi"] == 163 and manifest["viewing"]["distance_cm"] == 70
     assert manifest["preset"]["name"] == "shown"
     assert manifest["square"] == half_up(25 * Fraction(163, 98) * Fraction(70, 60))
+
+
+@pytest.mark.parametrize(
+    ("text", "dpi", "distance"),
+    [("1e3", 1000, 60), ("2.2e2@5E1", 220, 50), ("98@6e+1", 98, 60), ("9800e-2", 98, 60)],
+)
+def test_a_viewing_may_be_written_with_an_exponent(text: str, dpi: int, distance: int) -> None:
+    assert viewing(text) == Viewing(Fraction(dpi), Fraction(distance))
+
+
+@pytest.mark.parametrize(
+    ("text", "complaint"),
+    [
+        ("1e400", "pixel density 1e+400 ppi must be more than 0 and at most 10000"),
+        ("98@1e-400", "scale 1.67e-402 makes the paper's 25-px square less than a pixel"),
+        ("1e9999", "is not of the form DPI@CM"),  # too large an exponent to compute with
+    ],
+)
+def test_an_exponent_out_of_bounds_is_refused_quickly(text: str, complaint: str) -> None:
+    problem = parse_viewing(text)
+    assert isinstance(problem, str) and complaint in problem
