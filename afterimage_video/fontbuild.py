@@ -333,7 +333,7 @@ def _draw_glyph(cells: frozenset[Point]) -> Any:
 
 
 def glyph_name(char: str) -> str:
-    """The Adobe Glyph List name ('a', 'zero', 'space', ...), else 'uniXXXX'."""
+    """The Adobe Glyph List name ('a', 'zero', 'space', ...), else 'uni' and 4 hex digits."""
     code = ord(char)
     return str(UV2AGL.get(code, f"uni{code:04X}"))
 

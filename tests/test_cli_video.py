@@ -167,28 +167,6 @@ def test_an_interrupted_render_leaves_no_partial_file_and_the_old_output(
     assert out.read_bytes() == b"earlier good output"
 
 
-@pytest.mark.parametrize(
-    ("extra", "complaint"),
-    [
-        (["--crf", "10"], "--crf: crf is for MP4 output; this writes a GIF"),
-        (["--profile", "browser"], "--profile: a profile is for MP4 output; this writes a GIF"),
-    ],
-)
-def test_mp4_quality_options_for_a_gif_are_refused(
-    tmp_path: Path,
-    block_font: Path,
-    capsys: pytest.CaptureFixture[str],
-    extra: list[str],
-    complaint: str,
-) -> None:
-    out = tmp_path / "out.gif"
-    with pytest.raises(SystemExit) as caught:
-        main(["render", *text_args(block_font, "hi"), *SMALL, *SHORT, *extra, "-o", str(out)])
-    assert caught.value.code == 2
-    assert complaint in the_error_line(capsys.readouterr().err)
-    assert list(tmp_path.iterdir()) == []
-
-
 def mp4_preset(tmp_path: Path, block_font: Path, extra: str = "") -> Path:
     """A preset made for the browser MP4: it sets the profile and a crf."""
     preset = tmp_path / "clip.toml"
@@ -233,6 +211,7 @@ def test_the_exact_profile_on_the_command_line_leaves_a_presets_crf_with_a_note(
     assert manifest["profile"] == "exact" and "crf" not in manifest
 
 
+@pytest.mark.parametrize("from_preset", [False, True])
 @pytest.mark.parametrize(
     ("extra", "complaint"),
     [
@@ -240,19 +219,25 @@ def test_the_exact_profile_on_the_command_line_leaves_a_presets_crf_with_a_note(
         (["--profile", "browser"], "--profile: a profile is for MP4 output; this writes a GIF"),
     ],
 )
-def test_quality_options_given_for_a_gif_are_refused_with_a_preset_too(
+def test_quality_options_given_for_a_gif_are_refused(
     tmp_path: Path,
     block_font: Path,
     capsys: pytest.CaptureFixture[str],
     extra: list[str],
     complaint: str,
+    from_preset: bool,
 ) -> None:
-    preset = mp4_preset(tmp_path, block_font)
+    # Typed on the command line they are refused, with or without a preset that sets them.
+    if from_preset:
+        source = [str(mp4_preset(tmp_path, block_font))]
+    else:
+        source = [*text_args(block_font, "hi"), *SMALL, *SHORT]
+    before = sorted(p.name for p in tmp_path.iterdir())
     with pytest.raises(SystemExit) as caught:
-        main(["render", str(preset), *extra, "-o", str(tmp_path / "clip.gif")])
+        main(["render", *source, *extra, "-o", str(tmp_path / "clip.gif")])
     assert caught.value.code == 2
     assert complaint in the_error_line(capsys.readouterr().err)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["clip.toml"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
 
 
 def test_a_gif_preset_with_a_crf_contradicts_itself_and_is_refused(
