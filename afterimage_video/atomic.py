@@ -82,19 +82,25 @@ def _missing_folders(directory: Path) -> tuple[Path, list[Path]]:
     return folder, missing
 
 
-def check_output_folder(directory: Path) -> None:
-    """Refuse a folder that cannot be made because a file stands at it or above it, before
-    any work is done (a batch would otherwise fail the same way once per output)."""
-    existing, _ = _missing_folders(directory)
+def _folders_to_make(directory: Path) -> list[Path]:
+    """The missing folders of `directory` and its parents, innermost first; refused if a
+    file stands at it or above it, where no folder can be made."""
+    existing, missing = _missing_folders(directory)
     if not existing.is_dir():
         message = f"{existing}: is a file, not a folder; it cannot hold an output"
         raise OutputError(message)
+    return missing
+
+
+def check_output_folder(directory: Path) -> None:
+    """Refuse an output folder that cannot be made before any work is done (a batch would
+    otherwise fail the same way once per output)."""
+    _folders_to_make(directory)
 
 
 def _make_folders(directory: Path) -> list[Path]:
     """Make the folder and any missing parents; returns those made here, outermost first."""
-    check_output_folder(directory)
-    _, missing = _missing_folders(directory)
+    missing = _folders_to_make(directory)
     made: list[Path] = []
     try:
         for folder in reversed(missing):

@@ -24,6 +24,15 @@ def _save(folder: Path, pixels: np.ndarray, mode: str, name: str = "drawing.png"
     return path
 
 
+def assert_read_as_exact_image_without_warnings(path: Path) -> None:
+    """The file draws bitmap-exact.txt's grid, and Pillow's warnings stay unseen."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        grid = target_grid(ImageTarget(path, fit=20), SMALL, 3)
+    np.testing.assert_array_equal(grid, golden("bitmap-exact.txt"))
+    assert [str(warning.message) for warning in caught] == []
+
+
 def _exact_image() -> np.ndarray:
     """20 x 16 greys; bitmap-exact.txt holds each block's nearest level of three, by hand:
     0 and 63 (0.247 < 1/4) -> a1; 64, 100, 127 and 191 (0.749 < 3/4) -> a2; 192, 200, 255 -> a3.
@@ -80,11 +89,7 @@ def test_unreadable_exif_data_leaves_the_pixels_as_stored(tmp_path: Path) -> Non
     image = Image.fromarray(_exact_image().astype(np.uint8), mode="L")
     path = tmp_path / "photo.png"
     image.save(path, exif=b"not a TIFF header")  # Pillow cannot parse it when asked
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        grid = target_grid(ImageTarget(path, fit=20), SMALL, 3)
-    np.testing.assert_array_equal(grid, golden("bitmap-exact.txt"))
-    assert [str(warning.message) for warning in caught] == []
+    assert_read_as_exact_image_without_warnings(path)
 
 
 def test_damaged_metadata_is_skipped_without_warning_lines(tmp_path: Path) -> None:
@@ -102,11 +107,7 @@ def test_damaged_metadata_is_skipped_without_warning_lines(tmp_path: Path) -> No
             struct.pack_into("<I", data, at + 4, 0x7FFFFFFF)
     path = tmp_path / "scan.tiff"
     path.write_bytes(bytes(data))
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        grid = target_grid(ImageTarget(path, fit=20), SMALL, 3)
-    np.testing.assert_array_equal(grid, golden("bitmap-exact.txt"))
-    assert [str(warning.message) for warning in caught] == []
+    assert_read_as_exact_image_without_warnings(path)
 
 
 def test_area_average_with_transparency(tmp_path: Path) -> None:
