@@ -137,13 +137,15 @@ def build_block_font(path: Path) -> Path:
 
 
 def ffmpeg_failing_at_mux(folder: Path, when_muxing: str) -> Path:
-    """An ffmpeg that encodes for real but, when muxing (the run with -movflags, whose
-    last argument is the output), runs the shell command `when_muxing` instead."""
+    """An ffmpeg that encodes for real but, when muxing (the run with -movflags), runs the
+    shell command `when_muxing` instead, with $out the MP4 it was to write (after -f mp4)."""
     real = imageio_ffmpeg.get_ffmpeg_exe()
     script = folder / "ffmpeg"
     script.write_text(
         "#!/bin/sh\n"
-        "for last; do :; done\n"
+        "out=; before=; format=\n"
+        'for word; do [ "$before $format" = "-f mp4" ] && out=$word;'
+        " before=$format; format=$word; done\n"
         f'case " $* " in *" -movflags "*) {when_muxing};; esac\n'
         f'exec "{real}" "$@"\n'
     )

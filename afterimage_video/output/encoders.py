@@ -7,15 +7,48 @@ naming the encoder, rather than failing after the images are drawn.
 from __future__ import annotations
 
 import functools
+import importlib.util
+import os
 import subprocess
-
-import imageio_ffmpeg
+from pathlib import Path
 
 from afterimage_video.errors import OutputError
 
 
 def ffmpeg_exe() -> str:
+    """The ffmpeg to run: the one IMAGEIO_FFMPEG_EXE names, else the one imageio-ffmpeg ships.
+
+    imageio-ffmpeg's own lookup runs that binary once (``-version``) to see that it
+    works: a process of its own on every render. The shipped binary is taken from
+    imageio-ffmpeg's folder without running it (or importing imageio-ffmpeg, which
+    brings in logging); a broken one fails the first real run with an error naming
+    it. Where the folder holds no single binary, imageio-ffmpeg looks (conda's,
+    the system's).
+    """
+    named = os.environ.get("IMAGEIO_FFMPEG_EXE")
+    if named:
+        return named
+    shipped = _shipped_ffmpeg()
+    if shipped is not None:
+        return str(shipped)
+    import imageio_ffmpeg
+
     return str(imageio_ffmpeg.get_ffmpeg_exe())
+
+
+@functools.cache
+def _shipped_ffmpeg() -> Path | None:
+    spec = importlib.util.find_spec("imageio_ffmpeg")
+    folders = spec.submodule_search_locations if spec is not None else None
+    if not folders:
+        return None
+    binaries = [
+        path
+        for folder in folders
+        for path in (Path(folder) / "binaries").glob("ffmpeg*")
+        if path.is_file() and os.access(path, os.X_OK)
+    ]
+    return binaries[0] if len(binaries) == 1 else None
 
 
 @functools.cache

@@ -4,11 +4,11 @@ A sequence holds a few distinct images shown for many frames. Each distinct
 image is encoded once, as one keyframe, by one ffmpeg process that also decodes
 it to check its greys (the images' processes run side by side); every later
 frame is a P picture of skipped macroblocks, a copy of the last (see
-:mod:`afterimage_video.output.h264`). One decoder run checks the copies, and a
-single ffmpeg process muxes the stream, with a keyframe at least every
-``keyframe_seconds`` for seeking, into the MP4 without re-encoding. Frames are
-exact: segment k starts on its frame of the timeline, and every frame of a
-segment decodes to the same picture.
+:mod:`afterimage_video.output.h264`). A single ffmpeg process muxes the stream,
+with a keyframe at least every ``keyframe_seconds`` for seeking, into the MP4
+without re-encoding, and in the same run decodes a short stream that checks
+the copies. Frames are exact: segment k starts on its frame of the timeline,
+and every frame of a segment decodes to the same picture.
 
 Profiles:
 
@@ -37,6 +37,7 @@ from typing import IO, Any
 import numpy as np
 
 from afterimage_video.errors import InputError, OutputError
+from afterimage_video.output.encoders import ffmpeg_exe
 from afterimage_video.output.framerate import fps_text, frame_duration_ticks
 from afterimage_video.output.h264 import StillStream, annex_b, same_parameter_sets, still_stream
 from afterimage_video.output.piping import run_fed, run_ffmpeg
@@ -103,12 +104,6 @@ class Mp4Options:
         if self.keyframe_seconds <= 0:
             message = f"keyframe interval {float(self.keyframe_seconds):g} s must be more than 0"
             raise InputError(message)
-
-
-def ffmpeg_exe() -> str:
-    import imageio_ffmpeg  # only here: it brings in logging, which only a video needs
-
-    return str(imageio_ffmpeg.get_ffmpeg_exe())
 
 
 def check_size(width: int, height: int, options: Mp4Options) -> None:
@@ -320,33 +315,53 @@ def encode_keyframes(
     return list(zip(streams, decoded, strict=True))
 
 
-def check_repeats(streams: Sequence[StillStream]) -> None:
-    """Decode each image's IDR, its P frame and one rewritten copy: one picture each.
+REPEAT_CHECK_FRAMES = 3  # decoded an image: its IDR, its P frame and one rewritten copy
+# The decoder stops at the first error: a slice it cannot read would otherwise be concealed
+# by copying the last picture, which is just what a good copy looks like.
+STRICT_DECODING = ("-err_detect", "explode")
+
+
+def repeat_check_stream(streams: Sequence[StillStream]) -> bytes:
+    """Each image's IDR, its P frame and one rewritten copy, as one Annex B stream.
 
     A P frame that leaves its reference unchanged leaves it unchanged however
-    often it is repeated, so three frames an image settle it; one decoder run
-    checks all the images. The decoder stops at the first error (a slice it
-    cannot read would otherwise be concealed by copying the last picture,
-    which is just what a good copy looks like).
+    often it is repeated, so three frames an image settle it; one decoder
+    checks all the images.
     """
-    frames = 3
     data = annex_b([streams[0].sps, streams[0].pps])
-    data += b"".join(stream.chunk(frames, stream.repeats()) for stream in streams)
-    strict = ["-xerror", "-err_detect", "explode"]
-    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", *strict]
-    command += ["-f", "h264", "-i", "pipe:0"]
-    # Every decoded frame, whatever rate the stream's timing info implies: at the default
-    # output rate a decoder drops or repeats frames of a fast stream (106 fps and up).
-    command += ["-fps_mode", "passthrough", "-f", "framecrc", "pipe:1"]
-    lines = run_ffmpeg(command, data, "checking the repeated frames").decode().splitlines()
+    return data + b"".join(
+        stream.chunk(REPEAT_CHECK_FRAMES, stream.repeats()) for stream in streams
+    )
+
+
+def check_decoded_repeats(framecrc: str, images: int) -> None:
+    """Refuse a check stream whose frames (ffmpeg's framecrc lines) are not, for each image,
+    one picture over and over."""
+    lines = framecrc.splitlines()
     crcs = [line.rsplit(",", 1)[-1].strip() for line in lines if not line.startswith("#")]
-    groups = [crcs[start : start + frames] for start in range(0, len(crcs), frames)]
-    if len(crcs) != frames * len(streams) or any(len(set(group)) != 1 for group in groups):
+    step = REPEAT_CHECK_FRAMES
+    groups = [crcs[start : start + step] for start in range(0, len(crcs), step)]
+    if len(crcs) != step * images or any(len(set(group)) != 1 for group in groups):
         message = (
             "the encoder's repeat frame is not an exact copy of its image"
             f" (decoded checksums: {', '.join(crcs)})"
         )
         raise OutputError(message)
+
+
+# Every decoded frame, whatever rate the stream's timing info implies: at the default output
+# rate a decoder drops or repeats frames of a fast stream (106 fps and up).
+FRAMECRC_OUTPUT = ("-fps_mode", "passthrough", "-f", "framecrc")
+
+
+def check_repeats(streams: Sequence[StillStream]) -> None:
+    """Decode :func:`repeat_check_stream` on its own and check it (see mux_mp4, which does
+    this in the run that muxes)."""
+    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-xerror", *STRICT_DECODING]
+    command += ["-f", "h264", "-i", "pipe:0", *FRAMECRC_OUTPUT, "pipe:1"]
+    data = repeat_check_stream(streams)
+    framecrc = run_ffmpeg(command, data, "checking the repeated frames").decode()
+    check_decoded_repeats(framecrc, len(streams))
 
 
 def images_per_run(width: int, height: int) -> int:
@@ -375,7 +390,6 @@ def encode_stills(
     if not same_parameter_sets(streams):
         message = "the encoder gave the images different parameter sets; cannot join them"
         raise OutputError(message)
-    check_repeats(streams)
     return dict(zip(names, encoded, strict=True))
 
 
@@ -418,7 +432,17 @@ def encode_video(
     return Mp4Video(encode_stills(used, timeline.fps, options, probes), timeline, options)
 
 
-def mux_command(path: Path, fps: Fraction, timecode: str | None = None) -> list[str]:
+@dataclass(frozen=True)
+class RepeatCheck:
+    """Files of the check that a muxing run decodes besides: the stream in, its framecrc out."""
+
+    stream: Path
+    framecrc: Path
+
+
+def mux_command(
+    path: Path, fps: Fraction, timecode: str | None = None, check: RepeatCheck | None = None
+) -> list[str]:
     # Raw H.264 has no timestamps: frame N gets N/fps, rounded in the demuxer's fine
     # time base; the track's time scale gives every frame the same whole number of
     # ticks (the rounding is far below one), so that a player reads the rate back
@@ -426,38 +450,21 @@ def mux_command(path: Path, fps: Fraction, timecode: str | None = None) -> list[
     timescale, _ = frame_duration_ticks(fps)
     rate = fps_text(fps)
     timestamps = f"setts=ts=round(N/(({rate})*TB)):duration=round(1/(({rate})*TB))"
-    return [
-        ffmpeg_exe(),
-        "-hide_banner",
-        "-loglevel",
-        "error",
-        "-y",
-        "-f",
-        "h264",
-        "-framerate",
-        rate,
-        "-i",
-        "pipe:0",
-        "-map",
-        "0:v",
-        "-c:v",
-        "copy",
-        "-bsf:v",
-        timestamps,
-        "-fflags",
-        "+bitexact",
-        "-video_track_timescale",
-        str(timescale),
-        # No edit list: a player looping the file starts again on frame 0, seamlessly.
-        "-use_editlist",
-        "0",
-        *(() if timecode is None else ("-timecode", timecode)),
-        "-movflags",
-        "+faststart",
-        "-f",
-        "mp4",
-        str(path),
-    ]
+    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-y"]
+    if check is not None:
+        command.append("-xerror")
+    command += ["-f", "h264", "-framerate", rate, "-i", "pipe:0"]
+    if check is not None:
+        command += [*STRICT_DECODING, "-f", "h264", "-i", str(check.stream)]
+    command += ["-map", "0:v", "-c:v", "copy", "-bsf:v", timestamps, "-fflags", "+bitexact"]
+    command += ["-video_track_timescale", str(timescale)]
+    # No edit list: a player looping the file starts again on frame 0, seamlessly.
+    command += ["-use_editlist", "0"]
+    command += [] if timecode is None else ["-timecode", timecode]
+    command += ["-movflags", "+faststart", "-f", "mp4", str(path)]
+    if check is not None:
+        command += ["-map", "1:v", *FRAMECRC_OUTPUT, "-y", str(check.framecrc)]
+    return command
 
 
 def _feed(stdin: IO[bytes], video: Mp4Video, longest: int) -> None:
@@ -475,11 +482,20 @@ def _feed(stdin: IO[bytes], video: Mp4Video, longest: int) -> None:
 
 
 def mux_mp4(path: Path, video: Mp4Video) -> None:
-    """Write a coded sequence to `path` (a temporary name: see atomic.write_all)."""
+    """Write a coded sequence to `path` (a temporary name: see atomic.write_all), checking in
+    the same ffmpeg run that each image's repeat frame copies it (see check_repeats): one
+    process fewer than checking on its own, which at 800 x 600 costs as much as the mux."""
     fps = video.timeline.fps
     longest = keyframe_interval(fps, video.options)
-    command = mux_command(path, fps, video.options.timecode)
-    run_fed(command, lambda stdin: _feed(stdin, video, longest), path)
+    streams = [still.stream for still in video.stills.values()]
+    with tempfile.TemporaryDirectory(prefix="afterimage-") as name:
+        check = RepeatCheck(Path(name) / "check.h264", Path(name) / "check.framecrc")
+        check.stream.write_bytes(repeat_check_stream(streams))
+        command = mux_command(path, fps, video.options.timecode, check)
+        doing = "muxing and checking the repeated frames"
+        run_fed(command, lambda stdin: _feed(stdin, video, longest), path, doing)
+        framecrc = check.framecrc.read_text()
+    check_decoded_repeats(framecrc, len(streams))
 
 
 def write_mp4(

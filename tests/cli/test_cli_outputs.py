@@ -18,7 +18,7 @@ SHORT = ["--fps", "10", "--bias-seconds", "1", "--trigger-seconds", "1"]
 
 def failing_mux_ffmpeg(folder: Path) -> Path:
     """An ffmpeg that encodes for real but cannot mux: it complains about its output file."""
-    complaint = 'echo "Error opening output $last: Read-only file system" >&2; exit 1'
+    complaint = 'echo "Error opening output $out: Read-only file system" >&2; exit 1'
     return ffmpeg_failing_at_mux(folder, complaint)
 
 
@@ -43,7 +43,7 @@ def test_a_failed_mux_names_the_output_and_removes_the_new_folders(
     )
     assert status == 2
     assert error_line(err) == (
-        "newdir/deep/x.mp4: ffmpeg failed while muxing:"
+        "newdir/deep/x.mp4: ffmpeg failed while muxing and checking the repeated frames:"
         " Error opening output newdir/deep/x.mp4: Read-only file system"
     )
     assert every_path(tmp_path) == ["ffmpeg"]

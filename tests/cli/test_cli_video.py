@@ -138,7 +138,7 @@ def test_a_missing_preset_is_named(tmp_path: Path, capsys: pytest.CaptureFixture
 
 def fake_ffmpeg(folder: Path) -> Path:
     """An ffmpeg that encodes for real but, when muxing, writes half a file and hangs."""
-    return ffmpeg_failing_at_mux(folder, 'printf partial > "$last"; exec sleep 60')
+    return ffmpeg_failing_at_mux(folder, 'printf partial > "$out"; exec sleep 60')
 
 
 @pytest.mark.slow

@@ -347,18 +347,19 @@ def test_grey_bands_looked_up_equal_the_conversion(
     assert yuv._yuv_rows(image) == yuv._yuv_band(image)
 
 
-def test_a_sequence_takes_three_ffmpeg_runs_however_many_images(
+def test_a_sequence_takes_two_ffmpeg_runs_however_many_images(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    # One run codes (and decodes) every image's keyframe, one checks the copies, one muxes:
-    # a bias and three triggers take three ffmpeg processes, not one or more an image.
+    # One run codes (and decodes) every image's keyframe, one muxes and checks the copies:
+    # a bias and three triggers take two ffmpeg processes, not one or more an image.
     images, _ = sequence_images(SMALL, triggers=3)
     started: list[str] = []
+    commands: list[list[str]] = []
     real_popen = subprocess.Popen
-    mp4.ffmpeg_exe()  # found (by running it once) before counting
 
     def popen(command: list[str], **kwargs: Any) -> Any:  # subprocess.run starts one too
         started.append(command[-1])
+        commands.append(command)
         return real_popen(command, **kwargs)
 
     monkeypatch.setattr(subprocess, "Popen", popen)
@@ -366,8 +367,34 @@ def test_a_sequence_takes_three_ffmpeg_runs_however_many_images(
     timing = short_timing(trigger_seconds=(Fraction(1), Fraction(1), Fraction(1)))
     write_mp4(path, images, plan(timing, 3).timeline, Mp4Options())
     monkeypatch.undo()
-    # Coding (its last output the fourth decoded picture), checking, muxing.
-    assert [Path(last).name for last in started] == ["3.yuv", "pipe:1", "four.mp4"]
+    # Coding (its last output the fourth decoded picture), then muxing into a temporary
+    # name beside the output while checking the copies.
+    assert [Path(last).name for last in started] == ["3.yuv", "check.framecrc"]
+    assert any(Path(word).parent == tmp_path for word in commands[1] if word.endswith(".mp4"))
     _, frames = decode(path)
     shown = [which_image(frame, images) for frame in frames]
     assert shown == ["bias"] * 20 + ["trigger-1"] * 10 + ["trigger-2"] * 10 + ["trigger-3"] * 10
+
+
+def test_the_muxing_run_refuses_a_repeat_that_drifts_or_cannot_be_read(tmp_path: Path) -> None:
+    # The copies are checked in the run that muxes: a repeat frame that changes the picture,
+    # or one the decoder cannot read, fails the mux instead of landing in the file.
+    images, _ = sequence_images(SMALL)
+    frames = yuv.to_yuv420p(images["bias"]) + yuv.to_yuv420p(images["trigger-1"])
+    stream = mp4.encode_frames(frames, "yuv420p", (160, 120), 2, 10, Mp4Options())
+    first, second = h264.access_units(stream)
+    units = {h264.nal_type(unit): unit for unit in first}
+    (changing,) = [unit for unit in second if h264.nal_type(unit) == h264.NAL_SLICE]
+    still = mp4.encode_still(images["bias"], 10, Mp4Options())
+    drifting = replace(still.stream, idr=units[h264.NAL_IDR], repeat=changing)
+    broken_repeat = still.stream.repeat[:-3] + bytes([still.stream.repeat[-3] ^ 0x5A])
+    broken = replace(still.stream, repeat=broken_repeat + still.stream.repeat[-2:])
+    timeline = plan(short_timing(), 1).timeline
+    for stream_, expected in ((drifting, "not an exact copy"), (broken, "while muxing and")):
+        coded = replace(still, stream=stream_)
+        video = mp4.Mp4Video({"bias": coded, "trigger-1": coded}, timeline, Mp4Options())
+        with pytest.raises(OutputError, match=expected):
+            mp4.mux_mp4(tmp_path / "out.mp4", video)
+    good = mp4.Mp4Video({"bias": still, "trigger-1": still}, timeline, Mp4Options())
+    mp4.mux_mp4(tmp_path / "good.mp4", good)
+    assert len(decode(tmp_path / "good.mp4")[1]) == timeline.frame_count
