@@ -81,15 +81,16 @@ class VersionAction(argparse.Action):
         parser.exit()
 
 
-def build_parser(render_options: bool = True, page_options: bool = True) -> Parser:
-    """The parser; without `render_options` render and audit take none of their options
-    (for a run of another command, which then need not import what they bring in), and
-    without `page_options` neither do the page commands."""
+def build_parser(command: str | None = None) -> Parser:
+    """The parser; given the `command` a run names, render, audit and the page commands take
+    their many options only if they are that command (the run then need not build them, nor
+    import what they bring in); with none, every command takes its options."""
+    every = command is None
     parser = Parser(prog=PROG, description="Videos whose shapes are seen only in the afterimage.")
     parser.add_argument("--version", action=VersionAction)
     commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
     render = commands.add_parser("render", help="make the bias and trigger images")
-    if render_options:
+    if every or command == "render":
         add_render_options(render)
     rules = commands.add_parser("rules", help="the rule sets and their properties")
     rules_commands = rules.add_subparsers(dest="rules_command", required=True, parser_class=Parser)
@@ -101,7 +102,7 @@ def build_parser(render_options: bool = True, page_options: bool = True) -> Pars
     audit = commands.add_parser(
         "audit", help="is each target seen only in the afterimage? (takes what render takes)"
     )
-    if render_options:  # audit takes what render takes
+    if every or command == "audit":  # audit takes what render takes
         add_render_options(audit)
         add_audit_options(audit.add_argument)
     model = commands.add_parser("model", help="the afterimage model fitted to the rule sets")
@@ -116,7 +117,7 @@ def build_parser(render_options: bool = True, page_options: bool = True) -> Pars
             "calibrate", help="one page that tunes a rule set's greys for a display"
         )
     )
-    add_page_commands(commands, page_options)
+    add_page_commands(commands, every or command in PAGE_COMMANDS)
     return parser
 
 
@@ -356,10 +357,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     words = sys.argv[1:] if argv is None else argv
     # The first word that is no option names the command (the program's own options take
     # no value); only a render needs the render options, and the modules they bring in.
-    command = next((word for word in words if not word.startswith("-")), None)
-    parser = build_parser(
-        render_options=command in ("render", "audit"), page_options=command in PAGE_COMMANDS
-    )
+    command = next((word for word in words if not word.startswith("-")), "")
+    parser = build_parser(command)
     args = parser.parse_args(argv)
     status = 0
     try:

@@ -15,6 +15,7 @@ rest of the slice, CABAC data included, bit for bit as it was.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
@@ -213,8 +214,13 @@ P_SLICE = 5  # slice_type P, and every slice of the picture is P
 SKIP_FLAG_INIT = (23, 33)  # (m, n) of mb_skip_flag's context 11 for cabac_init_idc 0 (Table 9-13)
 
 
+@functools.lru_cache(maxsize=16)
 def skip_slice(sequence: StreamFacts, picture: PictureFacts, frame_num: int = 1) -> bytes:
     """A P slice, the whole picture, whose every macroblock is P_Skip: a copy of its reference.
+
+    Kept for the next image with the same parameter sets (a sequence's images all
+    share them, and so do a batch's same-sized presets): coding thousands of
+    macroblocks bit by bit is the one slow step of a still's stream.
 
     The header (7.3.3) names one reference picture, changes no list or
     marking, gives no weights and turns deblocking off; the slice QP is the

@@ -21,7 +21,6 @@ from afterimage_video.limits import seconds_text, total_text
 from afterimage_video.output.export import VideoRequest
 from afterimage_video.output.formats import CRF_PROFILES, default_profile, profile_problem
 from afterimage_video.output.framerate import fps_shown
-from afterimage_video.output.gif import MAX_CENTISECONDS
 from afterimage_video.output.mp4 import DEFAULT_CRF, Mp4Options
 from afterimage_video.output.mp4 import PROFILES as MP4_PROFILES
 from afterimage_video.output.timeline import (
@@ -226,6 +225,12 @@ def _viewing_source(named: str, viewing: Viewing) -> str:
     return f"{named} ({viewing.text!r})"
 
 
+def _longest_gif_frame() -> Fraction:
+    from afterimage_video.output.gif import MAX_CENTISECONDS  # only a GIF needs its module
+
+    return Fraction(MAX_CENTISECONDS, 100)
+
+
 def _check_timing(options: SequenceOptions, triggers: int, fmt: str, sources: Sources) -> None:
     given = options.trigger_seconds
     if given is not None:
@@ -237,6 +242,7 @@ def _check_timing(options: SequenceOptions, triggers: int, fmt: str, sources: So
     bias = bias_duration(options.bias_seconds, triggers)
     durations = trigger_durations(given, triggers)
     fps = _default(options.fps, DEFAULT_FPS)
+    longest_gif_frame = _longest_gif_frame() if fmt == "gif" else None
     for key, seconds in [("bias_seconds", bias), *(("trigger_seconds", t) for t in durations)]:
         if seconds * fps < 1:
             message = (
@@ -245,10 +251,10 @@ def _check_timing(options: SequenceOptions, triggers: int, fmt: str, sources: So
                 f" ({sources('fps')}); make it at least {seconds_text(Fraction(1, fps))} s"
             )
             raise InputError(message)
-        if fmt == "gif" and seconds * 100 > MAX_CENTISECONDS:
+        if longest_gif_frame is not None and seconds > longest_gif_frame:
             message = (
                 f"{sources(key)}: {seconds_text(seconds)} s is longer than a GIF frame can last"
-                f" ({MAX_CENTISECONDS / 100:g} s); write MP4 or give a shorter duration"
+                f" ({float(longest_gif_frame):g} s); write MP4 or give a shorter duration"
             )
             raise InputError(message)
     plays = 1

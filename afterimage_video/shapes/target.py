@@ -23,7 +23,7 @@ import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -31,11 +31,13 @@ from afterimage_video.errors import FitError, ShapeError
 from afterimage_video.grid import Geometry
 from afterimage_video.limits import DEFAULT_LETTER_HEIGHT
 from afterimage_video.printable import word_shown
-from afterimage_video.shapes.asciigrid import LegendValue, grid_file_layer
 from afterimage_video.shapes.fit import NO_OFFSET, Offset, no_cell_hint, place_drawing
 from afterimage_video.shapes.layer import Grid, Layer, uniform_level
 from afterimage_video.shapes.lightness import free_background, nearest_level
 from afterimage_video.shapes.patterns import Direction, PatternKind, overlay, pattern_ranks
+
+if TYPE_CHECKING:
+    from afterimage_video.shapes.asciigrid import LegendValue
 
 # Each kind of shape brings its own readers (fontTools and FreeType for words and
 # drawings, expat for SVG, Pillow for bitmaps): they are imported in the function that
@@ -255,6 +257,8 @@ def _image_layer(spec: ImageTarget, geometry: Geometry, levels: int, order: Sequ
 def _grid_layer(spec: GridTarget, geometry: Geometry, levels: int) -> Layer:
     background = _checked_level(spec.background, 1, levels, f"{spec.label}: background")
     legend = None if spec.legend is None else dict(spec.legend)
+    from afterimage_video.shapes.asciigrid import grid_file_layer  # grid files only: TOML
+
     return grid_file_layer(spec.path, legend, geometry, levels, background, spec.offset)
 
 

@@ -36,7 +36,6 @@ from afterimage_video.printable import word_shown
 from afterimage_video.shapes.fit import NO_OFFSET, SUPERSAMPLING, Offset, box_origin
 from afterimage_video.shapes.fontfile import font_data, parse_font, split_reference
 from afterimage_video.shapes.misfit import Misfit, box_fits
-from afterimage_video.shapes.shaping import sfnt_data, shape
 from afterimage_video.sourcefile import read_limited
 
 GRID_FONT_FILE = "AfterimageGrid.ttf"
@@ -296,6 +295,9 @@ def shaped_word(word: str, reference: Path, font: TTFont) -> Run | None:
     font, plain Latin): that word keeps the layout that lets letters go narrow."""
     if word.isascii() and "GSUB" not in font and "GPOS" not in font:
         return None  # nothing to shape: spare HarfBuzz the work
+    # Only here: loading HarfBuzz takes longer than laying out a plain word.
+    from afterimage_video.shapes.shaping import sfnt_data, shape
+
     path, number = split_reference(reference)
     data = read_limited(path, MAX_FONT_BYTES, "font", FontError)
     shaped = shape(word, sfnt_data(data, font), number or 0, font)
