@@ -77,8 +77,10 @@ def code_sources() -> list[Path]:
     return sorted(package.rglob("*.py"), key=lambda source: source.relative_to(package).parts)
 
 
+@lru_cache(maxsize=1)
 def code_fingerprint() -> str:
-    """The package's sources and the encoders' versions."""
+    """The package's sources and the encoders' versions (read once a run: asking ffmpeg its
+    version is a process, and every preset's fingerprint holds this one)."""
     digest = hashlib.sha256()
     package = Path(__file__).resolve().parents[1]
     for source in code_sources():
@@ -213,18 +215,40 @@ def plan_jobs(
     return jobs, settled
 
 
+def worker_pool(workers: int) -> ProcessPoolExecutor:
+    # Spawned workers start clean (no threads or open pipes inherited from the parent).
+    return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
+
+
+def _warm_up() -> None:
+    """Load what rendering a preset takes (numpy, the fonts, the writers)."""
+    import afterimage_video.output.export
+    import afterimage_video.shapes.text  # noqa: F401
+
+
+def started_pool(workers: int) -> ProcessPoolExecutor:
+    """A pool whose workers start now, each loading what a render takes: they are ready by
+    the time the parent has read and fingerprinted the presets (a worker is started for a
+    task that finds none idle, so one task a worker starts them all)."""
+    pool = worker_pool(workers)
+    for _ in range(workers):
+        pool.submit(_warm_up)
+    return pool
+
+
 def _completed(
-    jobs: Sequence[Job], workers: int, work: Callable[[Job], Outcome] = run_job
+    jobs: Sequence[Job],
+    workers: int,
+    work: Callable[[Job], Outcome] = run_job,
+    pool: ProcessPoolExecutor | None = None,
 ) -> Iterable[Outcome]:
-    """Each job's outcome as it completes; `work` renders one job (in a worker process)."""
-    if workers <= 1 or len(jobs) <= 1:
+    """Each job's outcome as it completes; `work` renders one job (in a worker process of
+    `pool`, or of a pool of `workers` started here)."""
+    if pool is None and (workers <= 1 or len(jobs) <= 1):
         yield from (work(job) for job in jobs)
         return
-    # Spawned workers start clean (no threads or open pipes inherited from the parent).
-    context = multiprocessing.get_context("spawn")
-    workers = min(workers, len(jobs))
-    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        futures: dict[Future[Outcome], Job] = {pool.submit(work, job): job for job in jobs}
+    with pool or worker_pool(min(workers, len(jobs))) as running:
+        futures: dict[Future[Outcome], Job] = {running.submit(work, job): job for job in jobs}
         try:
             for future in as_completed(futures):
                 try:
@@ -237,6 +261,13 @@ def _completed(
             raise
 
 
+def surely_renders(presets: Sequence[Path], directory: Path, force: bool) -> bool:
+    """Whether some preset is sure to render, before any is read: all are with --force, and
+    one without a manifest in the folder is. Then the workers can start loading while the
+    presets are read and fingerprinted, which takes as long again."""
+    return force or any(not (directory / f"{path.stem}.json").is_file() for path in presets)
+
+
 def export_presets(
     presets: Sequence[Path],
     directory: Path,
@@ -246,6 +277,24 @@ def export_presets(
     allow_outside: bool = False,
 ) -> list[Outcome]:
     """Export every preset into `directory`, reporting progress one line per preset."""
+    early = jobs > 1 and len(presets) > 1 and surely_renders(presets, directory, force)
+    pool = started_pool(min(jobs, len(presets))) if early else None
+    try:
+        return _export(presets, directory, jobs, force, report, allow_outside, pool)
+    finally:
+        if pool is not None:
+            pool.shutdown(cancel_futures=True)
+
+
+def _export(
+    presets: Sequence[Path],
+    directory: Path,
+    jobs: int,
+    force: bool,
+    report: Report,
+    allow_outside: bool,
+    pool: ProcessPoolExecutor | None,
+) -> list[Outcome]:
     todo, settled = plan_jobs(presets, directory, force, allow_outside)
     total = len(presets)
     up_to_date = sum(outcome.status == "up to date" for outcome in settled)
@@ -255,7 +304,7 @@ def export_presets(
     summary += f" {up_to_date} up to date"
     report(summary + (f", {unreadable} that cannot be read" if unreadable else ""))
     outcomes: list[Outcome] = []
-    for outcome in itertools.chain(settled, _completed(todo, jobs)):
+    for outcome in itertools.chain(settled, _completed(todo, jobs, pool=pool)):
         outcomes.append(outcome)
         count = f"[{len(outcomes):>{len(str(total))}}/{total}]"
         if outcome.is_bug:

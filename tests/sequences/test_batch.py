@@ -181,3 +181,32 @@ def test_the_summary_line_counts_the_jobs(
     lines: list[str] = []
     export_presets(sorted(folder.glob("*.toml")), tmp_path / "v", jobs, False, lines.append)
     assert lines[0] == f"2 presets -> {tmp_path / 'v'}/: 2 to render {said} 0 up to date"
+
+
+@pytest.mark.slow
+def test_workers_start_before_planning_only_when_some_preset_surely_renders(
+    folder: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # With no manifest in the folder (or --force) the workers start at once and load while
+    # the presets are read; with every manifest there, nothing starts before planning shows
+    # a job (here none: all up to date).
+    started: list[int] = []
+    real = batch.started_pool
+
+    def counting(workers: int) -> object:
+        started.append(workers)
+        return real(workers)
+
+    monkeypatch.setattr(batch, "started_pool", counting)
+    out = tmp_path / "videos"
+    presets = sorted(folder.glob("*.toml"))
+    assert batch.surely_renders(presets, out, force=False)
+    assert run(folder, out, jobs=2) == {"one": "written", "two": "written"}
+    assert started == [2]
+    assert not batch.surely_renders(presets, out, force=False)
+    assert batch.surely_renders(presets, out, force=True)
+    assert run(folder, out, jobs=2) == {"one": "up to date", "two": "up to date"}
+    assert started == [2]
+    (out / "two.json").unlink()
+    assert run(folder, out, jobs=2) == {"one": "up to date", "two": "written"}
+    assert started == [2, 2]
