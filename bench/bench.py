@@ -3,7 +3,8 @@ was before the speed work (the baseline), side by side, in one run.
 
 Every number is a whole process, start to exit, median of --repeats runs, the
 commands taken round-robin so that load from anything else on the machine falls
-on all of them alike:
+on all of them alike (and the disk synced before each, so that none pays for the
+writing of the one before):
 
 - the 800 x 600 standard sequence (bias 20 s, trigger 5 s, 30 fps, crf 18,
   preset medium) by `afterimage-video render`, by the baseline's render, by
@@ -48,6 +49,9 @@ SIZE_4K = ["--size", "3840x2160", "--fps", "60"]
 
 
 def timed(command: Sequence[str], env: dict[str, str] | None = None) -> float:
+    # The last command's files are written out first: the kernel flushing a 4K clip in the
+    # background would otherwise slow whatever runs next, short commands most.
+    os.sync()
     start = time.perf_counter()
     subprocess.run(list(command), check=True, stdout=subprocess.DEVNULL, env=env)
     return time.perf_counter() - start

@@ -54,6 +54,10 @@ def test_a_word_render_loads_no_drawing_or_bitmap_reader(tmp_path: Path) -> None
     modules = loaded_modules(["render", "--text", "hi", *SMALL, "-o", str(out)], tmp_path)
     assert out.stat().st_size > 0
     assert loaded_any(modules, *SHAPE_READERS) == []
+    # A plain word in the grid font needs no shaping, and ffmpeg is found without
+    # imageio-ffmpeg's lookup (which runs it once); a GIF's writer is not loaded either.
+    unused = ("uharfbuzz", "afterimage_video.shapes.shaping", "imageio_ffmpeg")
+    assert loaded_any(modules, *unused, "afterimage_video.output.gif") == []
     # What it does use is loaded: the fonts, numpy and the MP4 writer.
     assert {"afterimage_video.shapes.text", "fontTools", "numpy"} <= modules
     assert "afterimage_video.output.mp4" in modules
