@@ -17,13 +17,15 @@ The text renderer scales the font by its cap height, so at a cap height of 10
 cells one glyph cell lands on one grid cell.
 
 Run ``python -m afterimage_video.shapes.fontbuild`` in a source checkout to rebuild
-``fonts/AfterimageGrid.ttf``; the build is byte-identical on every run.
+``fonts/AfterimageGrid.ttf`` and its table of cells ``AfterimageGrid.cells.json``
+(see :mod:`afterimage_video.shapes.cellface`); the build is byte-identical on every run.
 """
 
 from __future__ import annotations
 
 import argparse
 import io
+import json
 import sys
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -36,6 +38,7 @@ from fontTools.misc.timeTools import timestampFromString
 from fontTools.pens.ttGlyphPen import TTGlyphPen
 
 from afterimage_video.errors import GlyphSourceError
+from afterimage_video.shapes.cellface import CellFace, CellGlyph, face_document, table_path
 
 CELL = 100
 """Font units per grid cell."""
@@ -395,6 +398,51 @@ def build_font(source_text: str) -> bytes:
     return out.getvalue()
 
 
+# --- the table of cells ---------------------------------------------------------
+
+
+def cell_table(font_bytes: bytes) -> CellFace:
+    """What the layout reads of the font, as fontTools and FreeType read it from the TTF:
+    the character map, advances, ink boxes, cap height, and each glyph's ink cells (FreeType
+    at one pixel a cell, where every cell is covered wholly or not at all)."""
+    from fontTools.pens.boundsPen import BoundsPen
+    from fontTools.pens.freetypePen import FreeTypePen
+    from fontTools.ttLib import TTFont
+
+    from afterimage_video.shapes.text import cap_height
+
+    font = TTFont(io.BytesIO(font_bytes))
+    glyph_set, metrics = font.getGlyphSet(), font["hmtx"].metrics
+    glyphs: dict[str, CellGlyph] = {}
+    for name in font.getGlyphOrder():
+        bounds = BoundsPen(glyph_set)
+        glyph_set[name].draw(bounds)
+        rows: tuple[str, ...] = ()
+        if bounds.bounds is not None:
+            xmin, ymin, xmax, ymax = bounds.bounds
+            pen = FreeTypePen(glyph_set)
+            glyph_set[name].draw(pen)
+            scale = 1 / CELL
+            transform = (scale, 0, 0, scale, -xmin * scale, -ymin * scale)
+            width, height = round((xmax - xmin) * scale), round((ymax - ymin) * scale)
+            covered = pen.array(width=width, height=height, transform=transform)
+            rows = tuple("".join(INK if c else "." for c in row) for row in covered >= 0.5)
+        glyphs[name] = CellGlyph(float(metrics[name][0]), bounds.bounds, rows)
+    return CellFace(
+        cap_height=cap_height(font, Path(FONT_NAME)),
+        units_per_cell=CELL,
+        shaping_tables="GSUB" in font or "GPOS" in font,
+        character_map={code: str(name) for code, name in font.getBestCmap().items()},
+        glyphs=glyphs,
+    )
+
+
+def cell_table_text(font_bytes: bytes) -> str:
+    """The table's file (see cellface), byte-identical for identical fonts."""
+    document = face_document(cell_table(font_bytes), font_bytes)
+    return json.dumps(document, indent=1, sort_keys=True) + "\n"
+
+
 # --- command line --------------------------------------------------------------
 
 
@@ -417,6 +465,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.error(f"{args.source}: {error}")
     args.output.write_bytes(font)
     print(f"wrote {args.output} ({len(font)} bytes)")
+    table = table_path(args.output)
+    table.write_text(cell_table_text(font), encoding="utf-8")
+    print(f"wrote {table}")
     return 0
 
 

@@ -10,10 +10,10 @@ have. A word that loses a letter, or half its ink, gets a note with the advice.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from fontTools.pens.boundsPen import BoundsPen
 
 from afterimage_video.printable import word_shown
 
@@ -28,7 +28,7 @@ Mask = np.ndarray[Any, np.dtype[np.bool_]]
 def vanished_letters(
     word: str,
     glyphs: tuple[tuple[str, float], ...],
-    glyph_set: Any,
+    ink_box: Callable[[str], tuple[float, float, float, float] | None],
     origin: tuple[float, int],
     cells_per_unit: float,
     drawn: Mask,
@@ -38,12 +38,11 @@ def vanished_letters(
     xmin, left_cell = origin
     lost = []
     for character, (name, x) in zip(word, glyphs, strict=False):
-        pen = BoundsPen(glyph_set)
-        glyph_set[name].draw(pen)
-        if pen.bounds is None:  # a space: no ink to lose
+        box = ink_box(name)
+        if box is None:  # a space: no ink to lose
             continue
-        first = left_cell + (x + pen.bounds[0] - xmin) * cells_per_unit
-        last = left_cell + (x + pen.bounds[2] - xmin) * cells_per_unit
+        first = left_cell + (x + box[0] - xmin) * cells_per_unit
+        last = left_cell + (x + box[2] - xmin) * cells_per_unit
         columns = drawn[:, max(int(first), 0) : max(int(np.ceil(last)), int(first) + 1)]
         if not columns.any():
             lost.append(character)

@@ -178,16 +178,16 @@ def _text_layer(spec: TextTarget, geometry: Geometry, levels: int) -> Layer:
 def _legibility(spec: TextTarget, layout: Any, font: Path, coverage: Any, drawn: Any) -> str | None:
     """A note where the word lost letters or most of its ink on the grid (see legibility)."""
     from afterimage_video.shapes.legibility import legibility_note, vanished_letters
-    from afterimage_video.shapes.text import load_font
+    from afterimage_video.shapes.text import font_face
 
-    glyph_set = load_font(font).getGlyphSet()
+    face = font_face(font)
     origin = (layout.bounds[0], layout.left_cell)
     # A shaped word's glyphs are not one a letter (ligatures, right to left): its ink counts.
     lost = (
         []
         if layout.shaped
         else vanished_letters(
-            spec.word, layout.glyphs, glyph_set, origin, layout.cells_per_unit, drawn
+            spec.word, layout.glyphs, face.ink_box, origin, layout.cells_per_unit, drawn
         )
     )
     return legibility_note(spec.word, spec.letter_height, font.name, coverage, drawn, lost)

@@ -11,32 +11,37 @@ and digit wider than 4 cells) in place of as few of its letters as make it fit,
 and a note says so. A word that does not fit even with every letter narrow is
 refused, naming the largest square at which it would fit: the letter height is
 in cells, so a smaller square makes room.
+
+The layout reads a font through a face: fontTools' for any font, or for the
+grid font its table of cells (:mod:`afterimage_video.shapes.cellface`), which
+needs neither fontTools nor FreeType where its cells land on whole grid cells.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
-from fontTools.pens.boundsPen import BoundsPen
-from fontTools.pens.freetypePen import FreeTypePen
-from fontTools.pens.transformPen import TransformPen
-from fontTools.ttLib import TTFont
 
 from afterimage_video.errors import FitError, FontError, WordMisfitError
 from afterimage_video.grid import Geometry
 from afterimage_video.limits import DEFAULT_LETTER_HEIGHT, letter_height_problem
 from afterimage_video.printable import word_shown
+from afterimage_video.shapes.cellface import Box, CellFace, cell_face, stamped_coverage
 from afterimage_video.shapes.fit import NO_OFFSET, SUPERSAMPLING, Offset, box_origin
-from afterimage_video.shapes.fontfile import font_data, parse_font, split_reference
 from afterimage_video.shapes.misfit import Misfit, box_fits
 from afterimage_video.sourcefile import read_limited
+
+# fontTools and FreeType load only where a font is read by them (see font_face).
+if TYPE_CHECKING:
+    from fontTools.ttLib import TTFont
 
 GRID_FONT_FILE = "AfterimageGrid.ttf"
 # Far more than any font needs (large CJK fonts are 20-60 MiB), little enough to hold in memory.
@@ -54,7 +59,6 @@ OFF_GRID_HINT = "use a smaller --offset, a shorter word or a smaller --letter-he
 NARROWING_ORDER = "357ACDEFGKLTYZfrsz2JvxaeVXPSg69bdpqBQ84NokyOhR0MnuHUWmw"
 
 Run = tuple[tuple[str, float], ...]
-Box = tuple[float, float, float, float]
 
 
 @dataclass(frozen=True)
@@ -93,11 +97,93 @@ def grid_font_path() -> Path:
 @lru_cache(maxsize=8)
 def load_font(reference: Path) -> TTFont:
     """The font at `reference`: a file, or FILE#N for font N of a collection (see fontfile)."""
+    from afterimage_video.shapes.fontfile import parse_font, split_reference
+
     # fontTools reads the whole file into memory: read it here, bounded, so that a huge
     # file is refused instead of exhausting memory.
     path, number = split_reference(reference)
     data = read_limited(path, MAX_FONT_BYTES, "font", FontError)
     return parse_font(data, reference, number)
+
+
+class Face(Protocol):
+    """What the layout reads of a font (an OutlineFace or a CellFace)."""
+
+    @property
+    def cap_height(self) -> float:
+        """The capital height in font units, which a letter height scales to."""
+
+    def glyph(self, character: str) -> str | None:
+        """The character map's glyph for the character, if any."""
+
+    def has(self, name: str) -> bool:
+        """Whether the font has a glyph of this name."""
+
+    def advance(self, name: str) -> float:
+        """The glyph's advance in font units."""
+
+    def ink_box(self, name: str) -> Box | None:
+        """The glyph's ink box in font units; None for one without ink."""
+
+    def plain(self, word: str) -> bool:
+        """Whether shaping would leave the word as the character map gives it."""
+
+    def reading(self) -> AbstractContextManager[None]:
+        """A context that turns errors of damaged font data into a FontError."""
+
+
+class OutlineFace:
+    """A font as fontTools reads it, its ink boxes measured once each."""
+
+    def __init__(self, font: TTFont, path: Path) -> None:
+        self.font = font
+        self.path = path
+        self._metrics = font["hmtx"].metrics
+        self._cmap = font.getBestCmap() or {}
+        self._glyph_set = font.getGlyphSet()
+        self._boxes: dict[str, Box | None] = {}
+        self.cap_height = cap_height(font, path)
+
+    def glyph(self, character: str) -> str | None:
+        name = self._cmap.get(ord(character))
+        return None if name is None else str(name)
+
+    def has(self, name: str) -> bool:
+        return name in self._metrics
+
+    def advance(self, name: str) -> float:
+        return float(self._metrics[name][0])
+
+    def ink_box(self, name: str) -> Box | None:
+        if name not in self._boxes:
+            from fontTools.pens.boundsPen import BoundsPen
+
+            pen = BoundsPen(self._glyph_set)
+            self._glyph_set[name].draw(pen)
+            self._boxes[name] = pen.bounds
+        return self._boxes[name]
+
+    def plain(self, word: str) -> bool:
+        return plain_word(word, self.font)
+
+    def reading(self) -> AbstractContextManager[None]:
+        from afterimage_video.shapes.fontfile import font_data
+
+        return font_data(self.path)
+
+
+@lru_cache(maxsize=8)
+def font_face(reference: Path) -> Face:
+    """The font's face: the grid font's table of cells where it matches the font (no
+    fontTools to load), else what fontTools reads."""
+    if reference == grid_font_path():
+        cells = cell_face(reference)
+        if cells is not None:
+            return cells
+    from afterimage_video.shapes.fontfile import font_data
+
+    with font_data(reference):
+        return OutlineFace(load_font(reference), reference)
 
 
 def cap_height(font: TTFont, path: Path) -> float:
@@ -108,6 +194,8 @@ def cap_height(font: TTFont, path: Path) -> float:
     glyph_set = font.getGlyphSet()
     name = font.getBestCmap().get(ord("H"))
     if name is not None:
+        from fontTools.pens.boundsPen import BoundsPen
+
         pen = BoundsPen(glyph_set)
         glyph_set[name].draw(pen)
         if pen.bounds is not None:
@@ -115,12 +203,11 @@ def cap_height(font: TTFont, path: Path) -> float:
     return float(font["head"].unitsPerEm) * 0.7
 
 
-def glyph_names(word: str, font: TTFont, path: Path) -> tuple[str, ...]:
+def glyph_names(word: str, face: Face, path: Path) -> tuple[str, ...]:
     """The font's glyph for every character of the word, by the character map."""
-    cmap = font.getBestCmap() or {}
     names = []
     for character in word:
-        name = cmap.get(ord(character))
+        name = face.glyph(character)
         if name is None:
             message = f"{path}: the font has no glyph for {character!r} (in {word_shown(word)})"
             raise FontError(message)
@@ -128,14 +215,13 @@ def glyph_names(word: str, font: TTFont, path: Path) -> tuple[str, ...]:
     return tuple(names)
 
 
-def glyph_run(names: tuple[str, ...], font: TTFont) -> Run:
+def glyph_run(names: tuple[str, ...], face: Face) -> Run:
     """Glyph names with their pen positions along the baseline, in font units."""
-    metrics = font["hmtx"].metrics
     x = 0.0
     run: list[tuple[str, float]] = []
     for name in names:
         run.append((name, x))
-        x += metrics[name][0]
+        x += face.advance(name)
     return tuple(run)
 
 
@@ -144,19 +230,17 @@ def _rank(character: str) -> int:
     return len(NARROWING_ORDER) if found < 0 else found
 
 
-def narrowing_order(
-    word: str, names: tuple[str, ...], font: TTFont, boxes: _InkBoxes
-) -> tuple[int, ...]:
+def narrowing_order(word: str, names: tuple[str, ...], face: Face) -> tuple[int, ...]:
     """Positions of the letters whose alternate narrows the word, in the order they go narrow.
 
     The greatest saving goes first (m and w save two columns), so the fewest
     letters change; equal savings go by NARROWING_ORDER, then left to right.
     """
-    savings = ink_savings(names, font, boxes)
+    savings = ink_savings(names, face)
     return tuple(sorted(savings, key=lambda i: (-savings[i], _rank(word[i]), i)))
 
 
-def ink_savings(names: tuple[str, ...], font: TTFont, boxes: _InkBoxes) -> dict[int, float]:
+def ink_savings(names: tuple[str, ...], face: Face) -> dict[int, float]:
     """How much narrower the word's ink gets, in font units, with each letter alone narrow.
 
     The ink spans from the first inked glyph's left edge to the last one's
@@ -169,15 +253,14 @@ def ink_savings(names: tuple[str, ...], font: TTFont, boxes: _InkBoxes) -> dict[
     save most; layout measures the real fit anyway (a font with overhanging ink
     may differ a little).
     """
-    metrics = font["hmtx"].metrics
-    inked = [i for i, name in enumerate(names) if boxes.glyph(name) is not None]
+    inked = [i for i, name in enumerate(names) if face.ink_box(name) is not None]
     savings = {}
     for i, name in enumerate(names):
         narrow = name + NARROW_SUFFIX
-        if not inked or narrow not in metrics or not inked[0] <= i <= inked[-1]:
+        if not inked or not face.has(narrow) or not inked[0] <= i <= inked[-1]:
             continue
-        regular_box, narrow_box = boxes.glyph(name), boxes.glyph(narrow)
-        saving = 0.0 if i == inked[-1] else float(metrics[name][0] - metrics[narrow][0])
+        regular_box, narrow_box = face.ink_box(name), face.ink_box(narrow)
+        saving = 0.0 if i == inked[-1] else face.advance(name) - face.advance(narrow)
         if i in (inked[0], inked[-1]):
             if regular_box is None or narrow_box is None:
                 continue
@@ -196,36 +279,17 @@ def narrowed(names: tuple[str, ...], positions: tuple[int, ...]) -> tuple[str, .
     return tuple(n + NARROW_SUFFIX if i in chosen else n for i, n in enumerate(names))
 
 
-def _draw_run(run: Run, glyph_set: Any, pen: Any) -> None:
-    for name, x in run:
-        glyph_set[name].draw(TransformPen(pen, (1, 0, 0, 1, x, 0)))
-
-
-@dataclass
-class _InkBoxes:
-    """Each glyph's ink box, measured once, so that trying many runs stays cheap."""
-
-    glyph_set: Any
-    boxes: dict[str, Box | None]
-
-    def glyph(self, name: str) -> Box | None:
-        if name not in self.boxes:
-            pen = BoundsPen(self.glyph_set)
-            self.glyph_set[name].draw(pen)
-            self.boxes[name] = pen.bounds
-        return self.boxes[name]
-
-    def run(self, run: Run) -> Box | None:
-        """The ink box of a whole run; None when it draws no ink (spaces only)."""
-        placed = [
-            (box[0] + x, box[1], box[2] + x, box[3])
-            for name, x in run
-            if (box := self.glyph(name)) is not None
-        ]
-        if not placed:
-            return None
-        xmins, ymins, xmaxs, ymaxs = zip(*placed, strict=True)
-        return min(xmins), min(ymins), max(xmaxs), max(ymaxs)
+def run_box(face: Face, run: Run) -> Box | None:
+    """The ink box of a whole run; None when it draws no ink (spaces only)."""
+    placed = [
+        (box[0] + x, box[1], box[2] + x, box[3])
+        for name, x in run
+        if (box := face.ink_box(name)) is not None
+    ]
+    if not placed:
+        return None
+    xmins, ymins, xmaxs, ymaxs = zip(*placed, strict=True)
+    return min(xmins), min(ymins), max(xmaxs), max(ymaxs)
 
 
 def box_cells(bounds: Box, cells_per_unit: float) -> tuple[int, int]:
@@ -251,33 +315,30 @@ def _check_word(word: str, letter_height: float) -> None:
 class _WordGlyphs:
     """A word's glyphs in one font at one scale, measured with any of its letters narrow."""
 
-    font: TTFont
+    face: Face
     names: tuple[str, ...]
     order: tuple[int, ...]  # the letters' positions in the order they go narrow
     cells_per_unit: float
-    boxes: _InkBoxes
     shaped: Run | None = None  # the run HarfBuzz gives where shaping changes it (see shaping)
 
     @classmethod
-    def load(cls, word: str, font_path: Path, letter_height: float) -> _WordGlyphs:
-        font = load_font(font_path)
-        names = glyph_names(word, font, font_path)
-        boxes = _InkBoxes(font.getGlyphSet(), {})
-        cells_per_unit = letter_height / cap_height(font, font_path)
-        shaped = shaped_word(word, font_path, font)
+    def load(cls, word: str, font_path: Path, face: Face, letter_height: float) -> _WordGlyphs:
+        names = glyph_names(word, face, font_path)
+        cells_per_unit = letter_height / face.cap_height
+        shaped = None if face.plain(word) else shaped_word(word, font_path, load_font(font_path))
         if shaped is not None:  # its glyphs are no longer one a letter: none goes narrow
-            return cls(font, names, (), cells_per_unit, boxes, shaped)
-        order = narrowing_order(word, names, font, boxes)
-        return cls(font, names, order, cells_per_unit, boxes)
+            return cls(face, names, (), cells_per_unit, shaped)
+        order = narrowing_order(word, names, face)
+        return cls(face, names, order, cells_per_unit)
 
     def run(self, positions: tuple[int, ...]) -> Run:
         """The glyph run with the letters at `positions` narrow."""
         if self.shaped is not None:
             return self.shaped
-        return glyph_run(narrowed(self.names, positions), self.font)
+        return glyph_run(narrowed(self.names, positions), self.face)
 
     def bounds(self, positions: tuple[int, ...]) -> Box | None:
-        return self.boxes.run(self.run(positions))
+        return run_box(self.face, self.run(positions))
 
     def cells(self, positions: tuple[int, ...]) -> tuple[int, int]:
         bounds = self.bounds(positions)
@@ -290,12 +351,19 @@ class _WordGlyphs:
         return self.order if fewest is None else fewest
 
 
+def plain_word(word: str, font: TTFont) -> bool:
+    """Whether shaping would leave the word as the character map gives it: plain text in a
+    font with no shaping tables."""
+    return word.isascii() and "GSUB" not in font and "GPOS" not in font
+
+
 def shaped_word(word: str, reference: Path, font: TTFont) -> Run | None:
     """The word's run as HarfBuzz shapes it, or None where shaping changes nothing (the grid
     font, plain Latin): that word keeps the layout that lets letters go narrow."""
-    if word.isascii() and "GSUB" not in font and "GPOS" not in font:
+    if plain_word(word, font):
         return None  # nothing to shape: spare HarfBuzz the work
     # Only here: loading HarfBuzz takes longer than laying out a plain word.
+    from afterimage_video.shapes.fontfile import split_reference
     from afterimage_video.shapes.shaping import sfnt_data, shape
 
     path, number = split_reference(reference)
@@ -318,16 +386,17 @@ def layout_word(
     all of them do not fit, the error counts the word at its narrowest.
     """
     _check_word(word, letter_height)
-    with font_data(font_path):
-        glyphs = _WordGlyphs.load(word, font_path, letter_height)
+    face = font_face(font_path)
+    with face.reading():
+        glyphs = _WordGlyphs.load(word, font_path, face, letter_height)
         regular = glyphs.bounds(())
     if regular is None:
         message = f"text {word_shown(word)} draws no ink in {font_path.name}"
         raise FitError(message)
-    with font_data(font_path):
+    with face.reading():
         positions = glyphs.narrow_to_fit(geometry, offset)
         run = glyphs.run(positions)
-        bounds = glyphs.boxes.run(run) or regular
+        bounds = run_box(face, run) or regular
     width, height = box_cells(bounds, glyphs.cells_per_unit)
     if width > geometry.columns or height > geometry.rows:
         misfit = Misfit(word, width, height, letter_height, geometry, offset, bool(positions))
@@ -395,12 +464,35 @@ def layout_coverage(
     Only the word's box (and a cell around it) is rasterised, not the whole grid: at
     8192 x 8192 cells the grid's supersampled bitmap alone would take 4 GiB and more, and
     the word needs a tiny part of it. The box's samples are bounded (`check_samples`).
+    A font drawn in cells whose cells land on whole grid cells is stamped instead
+    (see cellface): FreeType would cover each of those cells wholly or not at all.
     """
+    face = font_face(path)
+    if isinstance(face, CellFace):
+        span = face.grid_cells_per_glyph_cell(layout.cells_per_unit)
+        origin = (layout.bounds[0], layout.bounds[3], layout.left_cell, layout.top_cell)
+        if span is not None:
+            stamped = stamped_coverage(face, layout.glyphs, origin, span, geometry.shape)
+            if stamped is not None:
+                return stamped
+    return drawn_coverage(layout, geometry, path)
+
+
+def drawn_coverage(
+    layout: Layout, geometry: Geometry, path: Path
+) -> np.ndarray[Any, np.dtype[np.float64]]:
+    """Fraction of every cell the word's ink covers, drawn by FreeType (see layout_coverage)."""
+    from fontTools.pens.freetypePen import FreeTypePen
+    from fontTools.pens.transformPen import TransformPen
+
+    from afterimage_video.shapes.fontfile import font_data
+
     font = load_font(path)
     glyph_set = font.getGlyphSet()
     pen = FreeTypePen(glyph_set)
     with font_data(path):
-        _draw_run(layout.glyphs, glyph_set, pen)
+        for name, x in layout.glyphs:
+            glyph_set[name].draw(TransformPen(pen, (1, 0, 0, 1, x, 0)))
     xmin, _, _, ymax = layout.bounds
     pixels_per_unit = layout.cells_per_unit * SUPERSAMPLING
     rows, columns = geometry.shape

@@ -58,9 +58,22 @@ def test_a_word_render_loads_no_drawing_or_bitmap_reader(tmp_path: Path) -> None
     # imageio-ffmpeg's lookup (which runs it once); a GIF's writer is not loaded either.
     unused = ("uharfbuzz", "afterimage_video.shapes.shaping", "imageio_ffmpeg")
     assert loaded_any(modules, *unused, "afterimage_video.output.gif") == []
-    # What it does use is loaded: the fonts, numpy and the MP4 writer.
-    assert {"afterimage_video.shapes.text", "fontTools", "numpy"} <= modules
+    # The grid font is read from its table of cells, so neither fontTools nor FreeType.
+    assert loaded_any(modules, "fontTools", "freetype") == []
+    # What it does use is loaded: the text layout, numpy and the MP4 writer.
+    assert {"afterimage_video.shapes.text", "afterimage_video.shapes.cellface", "numpy"} <= modules
     assert "afterimage_video.output.mp4" in modules
+
+
+@pytest.mark.slow
+def test_a_word_in_another_font_loads_fonttools_and_freetype(
+    tmp_path: Path, block_font: Path
+) -> None:
+    out = tmp_path / "hi.mp4"
+    args = ["render", "--text", "hi", "--font", str(block_font), "--letter-height", "5"]
+    modules = loaded_modules([*args, *SMALL, "-o", str(out)], tmp_path)
+    assert out.stat().st_size > 0
+    assert {"fontTools", "freetype"} <= modules
 
 
 @pytest.mark.slow

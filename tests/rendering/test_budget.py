@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from afterimage_video.errors import FitError, InputError
@@ -56,5 +57,8 @@ def test_a_word_is_drawn_in_its_box_only_and_its_samples_are_bounded(
     small = target_grid(TextTarget("hi"), Geometry(800, 600, 25), 2)
     assert int((large != large[0, 0]).sum()) == int((small != small[0, 0]).sum()) > 0
     monkeypatch.setattr(text, "MAX_TEXT_SAMPLES", 1000)
+    # Where FreeType draws (a letter height whose glyph cells are not whole grid cells),
+    # its samples are bounded; the grid font's cells stamped at 10 take none.
     with pytest.raises(FitError, match=r"needs [\d,]+ samples to draw \(8 x 8 a cell\), more"):
-        target_grid(TextTarget("hi"), Geometry(800, 600, 25), 2)
+        target_grid(TextTarget("hi", letter_height=12.5), Geometry(800, 600, 25), 2)
+    assert np.array_equal(target_grid(TextTarget("hi"), Geometry(800, 600, 25), 2), small)
