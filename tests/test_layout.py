@@ -118,6 +118,7 @@ def test_a_built_wheel_holds_every_module(tmp_path: Path) -> None:
     for path in [*MODULES.values(), *data]:
         assert path.relative_to(ROOT).as_posix() in names
     assert "afterimage_video/fonts/AfterimageGrid.ttf" in names
+    assert "afterimage_video/fonts/AfterimageGrid.cells.json" in names
 
 
 @pytest.mark.parametrize("name", afterimage_video.__all__)

@@ -33,6 +33,7 @@ from afterimage_video.program import package_version
 from afterimage_video.rendering.display import profile_document
 from afterimage_video.sequences.options import render_settings, video_request, with_display
 from afterimage_video.sequences.presets import Preset, load_preset
+from afterimage_video.shapes.cellface import table_path
 from afterimage_video.shapes.fontfile import split_reference
 from afterimage_video.shapes.text import grid_font_path
 
@@ -117,8 +118,8 @@ def preset_fingerprint(preset: Preset) -> str:
     if preset.rules_file is not None:
         inputs.append(preset.rules_file)
     font = grid_font_path()
-    if font.is_file():
-        inputs.append(font)
+    # The grid font, and the table of its cells that words in it are laid out from.
+    inputs.extend(path for path in (font, table_path(font)) if path.is_file())
     for path in inputs:
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
     display = preset.options.display
