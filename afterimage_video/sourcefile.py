@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import os
 import stat
-import tomllib
 from pathlib import Path
 from typing import Any
 
@@ -109,6 +108,8 @@ def nesting_depth(value: Any) -> int:
 
 def read_toml(path: Path, what: str, error: type[AfterimageError]) -> dict[str, Any]:
     """A TOML document; `error` raised with a message naming the file if it cannot be read."""
+    import tomllib  # here: only a file of the user's own is TOML
+
     data = read_limited(path, MAX_TOML_BYTES, what, error)
     too_deep = (
         f"{path}: arrays or tables nested more than {MAX_TOML_DEPTH} deep; a {what} file"

@@ -275,7 +275,6 @@ def run_render(args: argparse.Namespace) -> None:
     from afterimage_video.cli.delivery_options import with_delivery
     from afterimage_video.output.export import export
     from afterimage_video.rendering.viewing import viewing_note
-    from afterimage_video.sequences.displays import display_note
     from afterimage_video.sequences.options import geometry_of, render_settings, video_request
 
     wanted = (args.output, args.stills, args.sheet, args.preview, args.preview_video)
@@ -302,6 +301,8 @@ def run_render(args: argparse.Namespace) -> None:
     if options.viewing is not None:
         notes = (viewing_note(options.viewing, geometry_of(options)), *notes)
     if options.display is not None:
+        from afterimage_video.sequences.displays import display_note
+
         notes = (display_note(options.rules, options.display), *notes)
     for note in notes:
         tell(f"{PROG}: note: {note}")

@@ -19,9 +19,11 @@ from afterimage_video.sequences.containment import ALLOW_FLAG
 # when it runs (a render numpy and its shapes' readers, `rules list` none of them), so
 # that --help, --version and the listings start in a blink.
 if TYPE_CHECKING:
+    from afterimage_video.rendering.display import DisplayProfile
     from afterimage_video.rendering.viewing import Viewing
     from afterimage_video.rules.ruleset import RuleSet
     from afterimage_video.sequences.options import SequenceOptions
+    from afterimage_video.sequences.presets import Preset
 
 
 def bounded(bound: limits.WholeRange) -> Callable[[str], int]:
@@ -241,7 +243,6 @@ def timing_args(
 
 def options_from_args(args: argparse.Namespace) -> SequenceOptions:
     """The options given on the command line but the targets; None where one was not given."""
-    from afterimage_video.sequences.displays import command_line_display
     from afterimage_video.sequences.options import SequenceOptions
 
     bias_seconds, trigger_seconds = timing_args(args)
@@ -259,8 +260,21 @@ def options_from_args(args: argparse.Namespace) -> SequenceOptions:
         crf=args.crf,
         loop=args.loop,
         viewing=None if args.viewing is None else _viewing(args.viewing),
-        display=None if args.display is None else command_line_display(args.display),
+        display=None if args.display is None else _display(args.display),
     )
+
+
+def _display(name: str) -> DisplayProfile:
+    from afterimage_video.sequences.displays import command_line_display
+
+    return command_line_display(name)
+
+
+def _preset(name: str, allow_outside: bool) -> Preset:
+    from afterimage_video.sequences.catalogue import find_preset
+    from afterimage_video.sequences.presets import load_preset  # only for a preset named
+
+    return load_preset(find_preset(name), allow_outside)
 
 
 def combined_options(args: argparse.Namespace) -> tuple[SequenceOptions, tuple[str, ...]]:
@@ -273,7 +287,6 @@ def combined_options(args: argparse.Namespace) -> tuple[SequenceOptions, tuple[s
     from afterimage_video.cli.delivery_options import check_timecode_format
     from afterimage_video.cli.target_options import sequence_targets
     from afterimage_video.output.formats import format_of
-    from afterimage_video.sequences.catalogue import find_preset
     from afterimage_video.sequences.options import (
         SequenceOptions,
         Sources,
@@ -283,14 +296,9 @@ def combined_options(args: argparse.Namespace) -> tuple[SequenceOptions, tuple[s
         unused_preset_quality,
         with_display,
     )
-    from afterimage_video.sequences.presets import load_preset
 
     given = options_from_args(args)
-    preset = (
-        None
-        if args.preset is None
-        else load_preset(find_preset(args.preset), args.allow_outside_paths)
-    )
+    preset = None if args.preset is None else _preset(args.preset, args.allow_outside_paths)
     base = SequenceOptions() if preset is None else preset.options
     fmt = None if args.output is None else format_of(args.output)
     check_timecode_format(args, fmt)

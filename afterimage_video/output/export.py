@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field, replace
+from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
@@ -28,7 +29,6 @@ from afterimage_video.output.formats import PNG_SEQUENCE, format_of, known_forma
 from afterimage_video.output.manifest import json_writer, manifest_path, sequence_manifest
 from afterimage_video.output.mp4 import Mp4Options, Mp4Video, encode_video, mp4_writer
 from afterimage_video.output.pngseq import Staged, manifest_of, write_staged
-from afterimage_video.output.timecode import checked_timecode
 from afterimage_video.output.timeline import Timeline, Timing, plan
 from afterimage_video.rendering.images import Crosshair, draw_crosshair
 from afterimage_video.rendering.pipeline import Rendered, RenderSettings, render
@@ -57,6 +57,14 @@ class VideoRequest:
     timecode: str | None = None  # a start timecode, HH:MM:SS:FF (or ;FF, drop-frame)
     exhibition: Exhibition = field(default_factory=Exhibition)  # rests and cards
     progress: Callable[[str], None] | None = None  # told each stage (a terminal's line)
+
+
+def _checked_timecode(timecode: str | None, fps: Fraction) -> str | None:
+    if timecode is None:
+        return None
+    from afterimage_video.output.timecode import checked_timecode  # a film's clip only
+
+    return checked_timecode(timecode, fps)
 
 
 def output_format(output: Path) -> str:
@@ -211,7 +219,7 @@ def _sequence(
         loop = 0 if request.loop is None else request.loop
         return _gif_sequence(images, timeline, settings, loop)
     if fmt == "mp4" and request.profile != "hevc":
-        mp4 = replace(request.mp4, timecode=checked_timecode(request.timecode, timeline.fps))
+        mp4 = replace(request.mp4, timecode=_checked_timecode(request.timecode, timeline.fps))
         sequence = _mp4_sequence(output, images, timeline, settings, timing, mp4)
         timecode = {} if mp4.timecode is None else {"timecode": mp4.timecode}
         return replace(sequence, manifest=sequence.manifest | timecode)

@@ -24,7 +24,6 @@ from afterimage_video.rendering.images import (
     target_image,
     trigger_image,
 )
-from afterimage_video.rules.naive_model import require_consistent
 from afterimage_video.rules.properties import background_order, word_levels
 from afterimage_video.rules.ruleset import BUILTIN_RULE_SETS, RuleSet
 from afterimage_video.shapes.target import TargetSpec, TextTarget, checked_layer
@@ -94,7 +93,11 @@ def render(settings: RenderSettings) -> Rendered:
     geometry, rules = settings.geometry, settings.rules
     check_blur(settings.blur, geometry.square)
     check_budget(geometry, len(settings.targets))
-    if not settings.ignore_naive_model:
+    # The built-in rule sets fit the naive model (the tests hold each to it): only a rule set
+    # of the user's own is checked here, which spares every render of f1..f6 the model.
+    if not settings.ignore_naive_model and rules not in BUILTIN_RULE_SETS.values():
+        from afterimage_video.rules.naive_model import require_consistent
+
         require_consistent(rules)
     specs = tuple(with_word_levels(spec, rules) for spec in settings.targets)
     try:

@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, replace
 from fractions import Fraction
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from afterimage_video import limits
 from afterimage_video.errors import InputError
@@ -30,7 +30,6 @@ from afterimage_video.output.timeline import (
     trigger_count_problem,
     trigger_durations,
 )
-from afterimage_video.rendering.display import DisplayProfile
 from afterimage_video.rendering.pipeline import DEFAULT_SEED, RenderSettings
 from afterimage_video.rendering.viewing import (
     PAPER_SIZE,
@@ -41,8 +40,10 @@ from afterimage_video.rendering.viewing import (
     viewing_entry,
 )
 from afterimage_video.rules.ruleset import BUILTIN_RULE_SETS, RuleSet
-from afterimage_video.sequences.displays import display_rules
 from afterimage_video.shapes.target import TargetSpec
+
+if TYPE_CHECKING:  # a display profile's module loads only for --display
+    from afterimage_video.rendering.display import DisplayProfile
 
 _T = TypeVar("_T")
 DEFAULT_SQUARE = PAPER_SQUARE
@@ -78,6 +79,8 @@ def with_display(options: SequenceOptions) -> SequenceOptions:
     display = options.display
     if display is None:
         return options
+    from afterimage_video.sequences.displays import display_rules  # a display named only
+
     return replace(
         options,
         viewing=options.viewing or display.viewing,
