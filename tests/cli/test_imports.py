@@ -56,7 +56,10 @@ def test_a_word_render_loads_no_drawing_or_bitmap_reader(tmp_path: Path) -> None
     assert loaded_any(modules, *SHAPE_READERS) == []
     # A plain word in the grid font needs no shaping, and ffmpeg is found without
     # imageio-ffmpeg's lookup (which runs it once); a GIF's writer is not loaded either.
-    unused = ("uharfbuzz", "afterimage_video.shapes.shaping", "imageio_ffmpeg")
+    unused = ("uharfbuzz", "afterimage_video.shapes.shaping", "imageio_ffmpeg", "tomllib")
+    # f6 is held to the naive model by the tests, and no display or preset is named.
+    unused += ("afterimage_video.rules.naive_model", "afterimage_video.rendering.display")
+    unused += ("afterimage_video.sequences.presets",)
     assert loaded_any(modules, *unused, "afterimage_video.output.gif") == []
     # The grid font is read from its table of cells, so neither fontTools nor FreeType.
     assert loaded_any(modules, "fontTools", "freetype") == []
