@@ -1,10 +1,11 @@
 """Measure the render against MoviePy, ffmpeg's concat demuxer, Pillow and the code as it
 was before the speed work (the baseline), side by side, in one run.
 
-Every number is a whole process, start to exit, median of --repeats runs, the
-commands taken round-robin so that load from anything else on the machine falls
-on all of them alike (and the disk synced before each, so that none pays for the
-writing of the one before):
+Every number is a whole process, start to exit, the least of --repeats runs
+(anything else running on the machine only ever adds time; the medians are
+printed too), the commands taken round-robin so that such load falls on all of
+them alike, and the disk synced before each, so that none pays for the writing
+of the one before:
 
 - the 800 x 600 standard sequence (bias 20 s, trigger 5 s, 30 fps, crf 18,
   preset medium) by `afterimage-video render`, by the baseline's render, by
@@ -200,22 +201,28 @@ def run_bench(work: Path, args: argparse.Namespace) -> None:
         for name, command in old.items():
             runs[name].append(timed(command, old_env))
     load_after = os.getloadavg()
-    times = {name: statistics.median(values) for name, values in runs.items()}
+    times = {name: min(values) for name, values in runs.items()}
+    medians = {name: statistics.median(values) for name, values in runs.items()}
     frames = {name: frame_count(out[name]) for name in videos}
     frames |= {name: gif_frames(out[name]) for name in ("gif", "pillow-gif")}
     exported = {name: len(list((work / name).glob("*.json"))) for name in ("export", "export-old")}
     largest, tree = peak_memory(new["4k-10min"])
     print(f"\nmachine: {machine()}")
     print(f"baseline: {args.baseline}; load average before {load_before[0]:.1f}, after")
-    print(f"{load_after[0]:.1f}; whole-process wall time, median of {args.repeats} runs\n")
-    report(times, frames, exported)
+    print(f"{load_after[0]:.1f}; whole-process wall time, least of {args.repeats} runs\n")
+    report(times, medians, frames, exported)
     print("\n| peak memory, 4K 10-min render (target < 600 MB) | MB |")
     print("|---|---:|")
     print(f"| largest single process (getrusage) | {largest:.0f} |")
     print(f"| whole process tree, sampled sum | {tree:.0f} |")
 
 
-def report(times: dict[str, float], frames: dict[str, int], exported: dict[str, int]) -> None:
+def report(
+    times: dict[str, float],
+    medians: dict[str, float],
+    frames: dict[str, int],
+    exported: dict[str, int],
+) -> None:
     rows = [
         ("MoviePy 2.2.1, 800x600, 25 s", "moviepy", frames["moviepy"]),
         ("ffmpeg concat demuxer over 2 PNGs", "concat", frames["concat"]),
@@ -229,14 +236,14 @@ def report(times: dict[str, float], frames: dict[str, int], exported: dict[str, 
         ("render -o hello.gif, 800x600", "gif", frames["gif"]),
         ("Pillow writing the two stills as a GIF", "pillow-gif", frames["pillow-gif"]),
     ]
-    print("| what | seconds | frames (presets) |")
-    print("|---|---:|---:|")
+    print("| what | seconds | median | frames (presets) |")
+    print("|---|---:|---:|---:|")
     for label, name, count in rows:
-        print(f"| {label} | {times[name]:.2f} | {count} |")
-    print("\n| start-up (target < 0.15 s) | seconds |")
-    print("|---|---:|")
+        print(f"| {label} | {times[name]:.2f} | {medians[name]:.2f} | {count} |")
+    print("\n| start-up (target < 0.15 s) | seconds | median |")
+    print("|---|---:|---:|")
     for name in ("help", "version", "rules list", "presets list"):
-        print(f"| {name} | {times[name]:.3f} |")
+        print(f"| {name} | {times[name]:.3f} | {medians[name]:.3f} |")
     ratios = [
         ("MoviePy / render (target >= 10)", times["moviepy"] / times["render"]),
         ("concat demuxer / render (target >= 6)", times["concat"] / times["render"]),
