@@ -4,6 +4,7 @@ and fontTools take a few tenths of a second)."""
 
 from __future__ import annotations
 
+import gc
 import sys
 
 try:  # Python's own Ctrl-C handler is in force until install() below replaces it
@@ -24,6 +25,19 @@ except KeyboardInterrupt:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    # A run is short and makes few reference cycles, while loading numpy and the package
+    # makes hundreds of thousands of objects that the cycle collector would walk again and
+    # again: some 5% of a small render. Arrays are freed by reference counting either way.
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        return _run(argv)
+    finally:
+        if collecting:
+            gc.enable()
+
+
+def _run(argv: Sequence[str] | None) -> int:
     try:
         install()
         try:

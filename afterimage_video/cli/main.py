@@ -12,7 +12,7 @@ import errno
 import os
 import signal
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
@@ -82,43 +82,92 @@ class VersionAction(argparse.Action):
 
 
 def build_parser(command: str | None = None) -> Parser:
-    """The parser; given the `command` a run names, render, audit and the page commands take
-    their many options only if they are that command (the run then need not build them, nor
-    import what they bring in); with none, every command takes its options."""
-    every = command is None
+    """The parser; given the `command` a run names, it holds that command alone (the run then
+    need not build the others, nor import what their options bring in). A word that names no
+    command (or none: the program's own --help) gets every command for the help and the error
+    that list them, render, audit and the page commands without their many options; with
+    `command` None every command takes all its options."""
     parser = Parser(prog=PROG, description="Videos whose shapes are seen only in the afterimage.")
     parser.add_argument("--version", action=VersionAction)
     commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+    named = COMMANDS.get(command or "")
+    if named is not None:
+        named(commands, True)
+        return parser
+    for add in dict.fromkeys(COMMANDS.values()):
+        add(commands, command is None)
+    return parser
+
+
+def _add_render(commands: Any, with_options: bool) -> None:
     render = commands.add_parser("render", help="make the bias and trigger images")
-    if every or command == "render":
+    if with_options:
         add_render_options(render)
+
+
+def _add_rules(commands: Any, with_options: bool) -> None:
     rules = commands.add_parser("rules", help="the rule sets and their properties")
     rules_commands = rules.add_subparsers(dest="rules_command", required=True, parser_class=Parser)
     _add_rules_commands(rules_commands)
     add_rules_construct(rules_commands)
-    _add_presets(commands.add_parser("presets", help="the paper's sequences, and exporting them"))
-    add_playlist_command(commands)
-    add_chart_command(commands)
+
+
+def _add_audit(commands: Any, with_options: bool) -> None:
     audit = commands.add_parser(
         "audit", help="is each target seen only in the afterimage? (takes what render takes)"
     )
-    if every or command == "audit":  # audit takes what render takes
+    if with_options:  # audit takes what render takes
         add_render_options(audit)
         add_audit_options(audit.add_argument)
+
+
+def _add_model(commands: Any, with_options: bool) -> None:
     model = commands.add_parser("model", help="the afterimage model fitted to the rule sets")
     model_commands = model.add_subparsers(dest="model_command", required=True, parser_class=Parser)
     add_model_commands(model_commands)
     add_model_fit(model_commands)
+
+
+def _add_displays(commands: Any, with_options: bool) -> None:
     add_displays(
         commands.add_parser("displays", help="display profiles (render --display)"), Parser
     )
+
+
+def _add_calibrate(commands: Any, with_options: bool) -> None:
     add_calibrate(
         commands.add_parser(
             "calibrate", help="one page that tunes a rule set's greys for a display"
         )
     )
-    add_page_commands(commands, every or command in PAGE_COMMANDS)
-    return parser
+
+
+def _add_presets_command(commands: Any, with_options: bool) -> None:
+    _add_presets(commands.add_parser("presets", help="the paper's sequences, and exporting them"))
+
+
+def _add_playlist(commands: Any, with_options: bool) -> None:
+    add_playlist_command(commands)
+
+
+def _add_chart(commands: Any, with_options: bool) -> None:
+    add_chart_command(commands)
+
+
+# Each command's name and what adds it (with its many options or not: see build_parser), in
+# the order the help lists them.
+COMMANDS: dict[str, Callable[[Any, bool], None]] = {
+    "render": _add_render,
+    "rules": _add_rules,
+    "presets": _add_presets_command,
+    "playlist": _add_playlist,
+    "chart": _add_chart,
+    "audit": _add_audit,
+    "model": _add_model,
+    "displays": _add_displays,
+    "calibrate": _add_calibrate,
+    **dict.fromkeys(PAGE_COMMANDS, add_page_commands),
+}
 
 
 def _add_rules_commands(rules_commands: Any) -> None:

@@ -289,6 +289,9 @@ def encode_keyframes(
     with tempfile.TemporaryDirectory(prefix="afterimage-") as name:
         folder = Path(name)
         command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error"]
+        # One thread for each decoder and the filter graph: each decodes one picture, and
+        # starting threads for it took longer than the decoding (a fifth of the run).
+        command += ["-filter_complex_threads", "1"] if decode else []
         for index, frame in enumerate(frames):
             (folder / f"{index}.raw").write_bytes(frame)
             command += [*_raw_format(pix_fmt, *size, fps), "-i", str(folder / f"{index}.raw")]
@@ -296,7 +299,9 @@ def encode_keyframes(
             command += ["-map", f"{index}:v", *encoder_arguments(options, crop), "-frames:v", "1"]
             command += ["-f", "h264", "-y", str(folder / f"{index}.h264")]
         if decode:
-            command += [arg for index in range(count) for arg in ("-dec", f"{index}:0")]
+            command += [
+                a for index in range(count) for a in ("-threads", "1", "-dec", f"{index}:0")
+            ]
             graph = ";".join(f"[dec:{index}]null[decoded{index}]" for index in range(count))
             command += ["-filter_complex", graph]
             for index in range(count):
