@@ -40,7 +40,7 @@ from afterimage_video.errors import InputError, OutputError
 from afterimage_video.output.encoders import ffmpeg_exe
 from afterimage_video.output.framerate import fps_text, frame_duration_ticks
 from afterimage_video.output.h264 import StillStream, annex_b, same_parameter_sets, still_stream
-from afterimage_video.output.piping import run_fed, run_ffmpeg
+from afterimage_video.output.piping import run_fed, run_ffmpeg, run_on_piped_inputs
 from afterimage_video.output.timeline import Timeline
 from afterimage_video.output.yuv import (
     decoded_rgb_at,
@@ -245,13 +245,13 @@ def encode_group(
     """
     height, width = images[0].shape[:2]
     if options.profile == "exact":
-        rgb = [np.ascontiguousarray(image).tobytes() for image in images]
+        rgb = [_rgb_bytes(image) for image in images]
         coded = encode_keyframes(rgb, "rgb24", (width, height), fps, options, (0, 0), False)
         return [EncodedStill(still_stream(stream), None, 0.0) for stream, _ in coded]
     ys, xs = np.nonzero(probes) if probes is not None else (np.zeros(0, int), np.zeros(0, int))
     crop = macroblock_padding(width, height)
     size = (width + crop[0], height + crop[1])
-    sources = [padded_yuv420p(image) for image in images]
+    sources = [_once(padded_yuv420p, image) for image in images]  # kept for a retry
     stills: dict[int, EncodedStill] = {}
     pending = list(range(len(images)))
     for crf in crf_steps(options.crf):
@@ -267,8 +267,24 @@ def encode_group(
     return [stills[index] for index in range(len(images))]
 
 
+def _rgb_bytes(image: RGB) -> Callable[[], bytes]:
+    return lambda: np.ascontiguousarray(image).tobytes()
+
+
+def _once(convert: Callable[[RGB], bytes], image: RGB) -> Callable[[], bytes]:
+    """The image converted when first asked for, and the same bytes after."""
+    made: list[bytes] = []
+
+    def make() -> bytes:
+        if not made:
+            made.append(convert(image))
+        return made[0]
+
+    return make
+
+
 def encode_keyframes(
-    frames: Sequence[bytes],
+    frames: Sequence[Callable[[], bytes]],
     pix_fmt: str,
     size: tuple[int, int],
     fps: Fraction,
@@ -276,39 +292,24 @@ def encode_keyframes(
     crop: tuple[int, int],
     decode: bool,
 ) -> list[tuple[bytes, bytes]]:
-    """Each raw frame through x264 as one keyframe (Annex B), all in one ffmpeg run (each
-    encoder runs in a thread of its own); with `decode`, also the picture a player decodes
-    from each, as raw yuv420p (else empty).
+    """Each raw frame (made by its function) through x264 as one keyframe (Annex B), all in
+    one ffmpeg run (each encoder runs in a thread of its own); with `decode`, also the
+    picture a player decodes from each, as raw yuv420p (else empty).
 
     A loopback decoder (``-dec``) decodes an encoder's output as it is written,
-    cropped as players crop it. The frames go in and the streams and pictures
-    come out as files in a temporary folder: one pipe could carry only one.
+    cropped as players crop it. The frames go in through pipes, each made while
+    ffmpeg starts (see piping.run_on_piped_inputs); the streams and pictures come
+    out as files in a temporary folder: one pipe could carry only one.
     """
     width, height = size[0] - crop[0], size[1] - crop[1]
     count = len(frames)
     with tempfile.TemporaryDirectory(prefix="afterimage-") as name:
         folder = Path(name)
-        command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error"]
-        # One thread for each decoder and the filter graph: each decodes one picture, and
-        # starting threads for it took longer than the decoding (a fifth of the run).
-        command += ["-filter_complex_threads", "1"] if decode else []
-        for index, frame in enumerate(frames):
-            (folder / f"{index}.raw").write_bytes(frame)
-            command += [*_raw_format(pix_fmt, *size, fps), "-i", str(folder / f"{index}.raw")]
-        for index in range(count):
-            command += ["-map", f"{index}:v", *encoder_arguments(options, crop), "-frames:v", "1"]
-            command += ["-f", "h264", "-y", str(folder / f"{index}.h264")]
-        if decode:
-            command += [
-                a for index in range(count) for a in ("-threads", "1", "-dec", f"{index}:0")
-            ]
-            graph = ";".join(f"[dec:{index}]null[decoded{index}]" for index in range(count))
-            command += ["-filter_complex", graph]
-            for index in range(count):
-                command += ["-map", f"[decoded{index}]", "-fps_mode", "passthrough"]
-                command += ["-frames:v", "1", "-f", "rawvideo", "-pix_fmt", "yuv420p"]
-                command += ["-y", str(folder / f"{index}.yuv")]
-        run_ffmpeg(command, None, "encoding")
+
+        def command_for(inputs: Sequence[str]) -> list[str]:
+            return _keyframes_command(inputs, pix_fmt, size, fps, options, crop, decode, folder)
+
+        run_on_piped_inputs(command_for, frames, "encoding")
         streams = [(folder / f"{index}.h264").read_bytes() for index in range(count)]
         decoded = [
             (folder / f"{index}.yuv").read_bytes() if decode else b"" for index in range(count)
@@ -318,6 +319,37 @@ def encode_keyframes(
             message = f"a decoded keyframe has {len(picture)} bytes, not a {width}x{height} picture"
             raise OutputError(message)
     return list(zip(streams, decoded, strict=True))
+
+
+def _keyframes_command(
+    inputs: Sequence[str],
+    pix_fmt: str,
+    size: tuple[int, int],
+    fps: Fraction,
+    options: Mp4Options,
+    crop: tuple[int, int],
+    decode: bool,
+    folder: Path,
+) -> list[str]:
+    count = len(inputs)
+    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error"]
+    # One thread for each decoder and the filter graph: each decodes one picture, and
+    # starting threads for it took longer than the decoding (a fifth of the run).
+    command += ["-filter_complex_threads", "1"] if decode else []
+    for source in inputs:
+        command += [*_raw_format(pix_fmt, *size, fps), "-i", source]
+    for index in range(count):
+        command += ["-map", f"{index}:v", *encoder_arguments(options, crop), "-frames:v", "1"]
+        command += ["-f", "h264", "-y", str(folder / f"{index}.h264")]
+    if decode:
+        command += [a for index in range(count) for a in ("-threads", "1", "-dec", f"{index}:0")]
+        graph = ";".join(f"[dec:{index}]null[decoded{index}]" for index in range(count))
+        command += ["-filter_complex", graph]
+        for index in range(count):
+            command += ["-map", f"[decoded{index}]", "-fps_mode", "passthrough"]
+            command += ["-frames:v", "1", "-f", "rawvideo", "-pix_fmt", "yuv420p"]
+            command += ["-y", str(folder / f"{index}.yuv")]
+    return command
 
 
 REPEAT_CHECK_FRAMES = 3  # decoded an image: its IDR, its P frame and one rewritten copy
