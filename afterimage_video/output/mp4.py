@@ -246,7 +246,8 @@ def encode_group(
     height, width = images[0].shape[:2]
     if options.profile == "exact":
         rgb = [_rgb_bytes(image) for image in images]
-        coded = encode_keyframes(rgb, "rgb24", (width, height), fps, options, (0, 0), False)
+        exact = KeyframeRun("rgb24", (width, height), fps, options, (0, 0), False)
+        coded = encode_keyframes(rgb, exact)
         return [EncodedStill(still_stream(stream), None, 0.0) for stream, _ in coded]
     ys, xs = np.nonzero(probes) if probes is not None else (np.zeros(0, int), np.zeros(0, int))
     crop = macroblock_padding(width, height)
@@ -257,7 +258,7 @@ def encode_group(
     for crf in crf_steps(options.crf):
         attempt = replace(options, crf=crf)
         frames = [sources[index] for index in pending]
-        coded = encode_keyframes(frames, "yuv420p", size, fps, attempt, crop, True)
+        coded = encode_keyframes(frames, KeyframeRun("yuv420p", size, fps, attempt, crop, True))
         for index, (stream, decoded) in zip(pending, coded, strict=True):
             error = probe_error(decoded, (width, height), images[index], ys, xs)
             stills[index] = EncodedStill(still_stream(stream), crf, error)
@@ -283,17 +284,44 @@ def _once(convert: Callable[[RGB], bytes], image: RGB) -> Callable[[], bytes]:
     return make
 
 
+@dataclass(frozen=True)
+class KeyframeRun:
+    """How an ffmpeg run codes its raw frames as keyframes, and whether it decodes them."""
+
+    pix_fmt: str
+    size: tuple[int, int]  # the coded size, padding included
+    fps: Fraction
+    options: Mp4Options
+    crop: tuple[int, int]  # (right, bottom): the padding that players crop away
+    decode: bool
+
+    def command(self, inputs: Sequence[str], folder: Path) -> list[str]:
+        """The run over `inputs`, its streams and pictures written into `folder`."""
+        command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error"]
+        # One thread for each decoder and the filter graph: each decodes one picture, and
+        # starting threads for it took longer than the decoding (a fifth of the run).
+        command += ["-filter_complex_threads", "1"] if self.decode else []
+        for source in inputs:
+            command += [*_raw_format(self.pix_fmt, *self.size, self.fps), "-i", source]
+        coding = [*encoder_arguments(self.options, self.crop), "-frames:v", "1", "-f", "h264"]
+        for index in range(len(inputs)):
+            command += ["-map", f"{index}:v", *coding, "-y", str(folder / f"{index}.h264")]
+        if self.decode:
+            command += [a for i in range(len(inputs)) for a in ("-threads", "1", "-dec", f"{i}:0")]
+            graph = ";".join(f"[dec:{index}]null[decoded{index}]" for index in range(len(inputs)))
+            command += ["-filter_complex", graph]
+            for index in range(len(inputs)):
+                command += ["-map", f"[decoded{index}]", "-fps_mode", "passthrough"]
+                command += ["-frames:v", "1", "-f", "rawvideo", "-pix_fmt", "yuv420p"]
+                command += ["-y", str(folder / f"{index}.yuv")]
+        return command
+
+
 def encode_keyframes(
-    frames: Sequence[Callable[[], bytes]],
-    pix_fmt: str,
-    size: tuple[int, int],
-    fps: Fraction,
-    options: Mp4Options,
-    crop: tuple[int, int],
-    decode: bool,
+    frames: Sequence[Callable[[], bytes]], run: KeyframeRun
 ) -> list[tuple[bytes, bytes]]:
     """Each raw frame (made by its function) through x264 as one keyframe (Annex B), all in
-    one ffmpeg run (each encoder runs in a thread of its own); with `decode`, also the
+    one ffmpeg run (each encoder runs in a thread of its own); if the run decodes, also the
     picture a player decodes from each, as raw yuv420p (else empty).
 
     A loopback decoder (``-dec``) decodes an encoder's output as it is written,
@@ -301,55 +329,20 @@ def encode_keyframes(
     ffmpeg starts (see piping.run_on_piped_inputs); the streams and pictures come
     out as files in a temporary folder: one pipe could carry only one.
     """
-    width, height = size[0] - crop[0], size[1] - crop[1]
+    width, height = run.size[0] - run.crop[0], run.size[1] - run.crop[1]
     count = len(frames)
     with tempfile.TemporaryDirectory(prefix="afterimage-") as name:
         folder = Path(name)
-
-        def command_for(inputs: Sequence[str]) -> list[str]:
-            return _keyframes_command(inputs, pix_fmt, size, fps, options, crop, decode, folder)
-
-        run_on_piped_inputs(command_for, frames, "encoding")
+        run_on_piped_inputs(lambda inputs: run.command(inputs, folder), frames, "encoding")
         streams = [(folder / f"{index}.h264").read_bytes() for index in range(count)]
         decoded = [
-            (folder / f"{index}.yuv").read_bytes() if decode else b"" for index in range(count)
+            (folder / f"{index}.yuv").read_bytes() if run.decode else b"" for index in range(count)
         ]
-    for picture in decoded if decode else ():
+    for picture in decoded if run.decode else ():
         if len(picture) != width * height * 3 // 2:
             message = f"a decoded keyframe has {len(picture)} bytes, not a {width}x{height} picture"
             raise OutputError(message)
     return list(zip(streams, decoded, strict=True))
-
-
-def _keyframes_command(
-    inputs: Sequence[str],
-    pix_fmt: str,
-    size: tuple[int, int],
-    fps: Fraction,
-    options: Mp4Options,
-    crop: tuple[int, int],
-    decode: bool,
-    folder: Path,
-) -> list[str]:
-    count = len(inputs)
-    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error"]
-    # One thread for each decoder and the filter graph: each decodes one picture, and
-    # starting threads for it took longer than the decoding (a fifth of the run).
-    command += ["-filter_complex_threads", "1"] if decode else []
-    for source in inputs:
-        command += [*_raw_format(pix_fmt, *size, fps), "-i", source]
-    for index in range(count):
-        command += ["-map", f"{index}:v", *encoder_arguments(options, crop), "-frames:v", "1"]
-        command += ["-f", "h264", "-y", str(folder / f"{index}.h264")]
-    if decode:
-        command += [a for index in range(count) for a in ("-threads", "1", "-dec", f"{index}:0")]
-        graph = ";".join(f"[dec:{index}]null[decoded{index}]" for index in range(count))
-        command += ["-filter_complex", graph]
-        for index in range(count):
-            command += ["-map", f"[decoded{index}]", "-fps_mode", "passthrough"]
-            command += ["-frames:v", "1", "-f", "rawvideo", "-pix_fmt", "yuv420p"]
-            command += ["-y", str(folder / f"{index}.yuv")]
-    return command
 
 
 REPEAT_CHECK_FRAMES = 3  # decoded an image: its IDR, its P frame and one rewritten copy

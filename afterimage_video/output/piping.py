@@ -39,13 +39,9 @@ def run_fed(
         except BrokenPipeError:
             status = process.wait()
         finally:
-            if process.poll() is None:
-                process.kill()
-                process.wait()
+            _end(process)
         if status != 0:
-            errors.seek(0)
-            detail = errors.read().decode(errors="replace").strip().splitlines()
-            message = f"{path}: ffmpeg failed while {doing}: {detail[-1] if detail else status}"
+            message = f"{path}: ffmpeg failed while {doing}: {_last_words(errors, status)}"
             raise OutputError(message)
 
 
@@ -104,14 +100,23 @@ def run_on_piped_inputs(
             for writer in writers:
                 with contextlib.suppress(OSError):
                     writer.close()
-            if process.poll() is None:
-                process.kill()
-                process.wait()
+            _end(process)
         if status != 0:
-            errors.seek(0)
-            detail = errors.read().decode(errors="replace").strip().splitlines()
-            message = f"ffmpeg failed while {what}: {detail[-1] if detail else status}"
-            raise OutputError(message)
+            raise OutputError(f"ffmpeg failed while {what}: {_last_words(errors, status)}")
+
+
+def _end(process: subprocess.Popen[bytes]) -> None:
+    """Kill the process if it still runs (feeding stopped early: an error, Ctrl-C)."""
+    if process.poll() is None:
+        process.kill()
+        process.wait()
+
+
+def _last_words(errors: IO[bytes], status: int) -> str:
+    """ffmpeg's last line on its standard error (a file), or its status if it said nothing."""
+    errors.seek(0)
+    detail = errors.read().decode(errors="replace").strip().splitlines()
+    return detail[-1] if detail else str(status)
 
 
 def _stdin(process: subprocess.Popen[bytes]) -> IO[bytes]:

@@ -185,15 +185,22 @@ def test_rewriting_frame_num_changes_that_field_only() -> None:
         assert h264.to_rbsp(patched)[3:] == rbsp[3:]
 
 
-def test_a_repeat_frame_that_changes_the_picture_is_caught() -> None:
-    # x264's own P frame between two different images carries the change, and
-    # repeating it would drift; the decoding check must refuse it as a repeat.
-    images, _ = sequence_images(SMALL)
+def drifting_repeat(images: dict[str, np.ndarray]) -> tuple[dict[int, bytes], bytes]:
+    """x264's own P frame from the bias to the trigger, and the units of the bias's picture:
+    a "repeat" that changes the picture."""
     frames = yuv.to_yuv420p(images["bias"]) + yuv.to_yuv420p(images["trigger-1"])
     stream = mp4.encode_frames(frames, "yuv420p", (160, 120), 2, 10, Mp4Options())
     first, second = h264.access_units(stream)
     units = {h264.nal_type(unit): unit for unit in first}
     (changing,) = [unit for unit in second if h264.nal_type(unit) == h264.NAL_SLICE]
+    return units, changing
+
+
+def test_a_repeat_frame_that_changes_the_picture_is_caught() -> None:
+    # x264's own P frame between two different images carries the change, and
+    # repeating it would drift; the decoding check must refuse it as a repeat.
+    images, _ = sequence_images(SMALL)
+    units, changing = drifting_repeat(images)
     facts = h264.sequence_facts(units[h264.NAL_SPS])
     drifting = h264.StillStream(
         units[h264.NAL_SPS], units[h264.NAL_PPS], units[h264.NAL_IDR], changing, facts
@@ -380,11 +387,7 @@ def test_the_muxing_run_refuses_a_repeat_that_drifts_or_cannot_be_read(tmp_path:
     # The copies are checked in the run that muxes: a repeat frame that changes the picture,
     # or one the decoder cannot read, fails the mux instead of landing in the file.
     images, _ = sequence_images(SMALL)
-    frames = yuv.to_yuv420p(images["bias"]) + yuv.to_yuv420p(images["trigger-1"])
-    stream = mp4.encode_frames(frames, "yuv420p", (160, 120), 2, 10, Mp4Options())
-    first, second = h264.access_units(stream)
-    units = {h264.nal_type(unit): unit for unit in first}
-    (changing,) = [unit for unit in second if h264.nal_type(unit) == h264.NAL_SLICE]
+    units, changing = drifting_repeat(images)
     still = mp4.encode_still(images["bias"], 10, Mp4Options())
     drifting = replace(still.stream, idr=units[h264.NAL_IDR], repeat=changing)
     broken_repeat = still.stream.repeat[:-3] + bytes([still.stream.repeat[-3] ^ 0x5A])
