@@ -19,12 +19,12 @@ needs neither fontTools nor FreeType where its cells land on whole grid cells.
 
 from __future__ import annotations
 
+import importlib.util
 import math
 from collections.abc import Callable
 from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from functools import lru_cache
-from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol
 
@@ -91,7 +91,12 @@ def _letters(count: int) -> str:
 
 def grid_font_path() -> Path:
     """The project's own grid font, designed for coarse grids (fonts/AfterimageGrid.ttf)."""
-    return Path(str(resources.files("afterimage_video.fonts") / GRID_FONT_FILE))
+    # Beside the fonts package's own file: importlib.resources would load zipfile and more
+    # for a package that pip always installs as a folder.
+    spec = importlib.util.find_spec("afterimage_video.fonts")
+    if spec is None or spec.origin is None:  # cannot happen in an installed package
+        raise FontError("the package's fonts folder is missing; reinstall afterimage-video")
+    return Path(spec.origin).parent / GRID_FONT_FILE
 
 
 @lru_cache(maxsize=8)
