@@ -3,10 +3,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from clirun import run_main
 from hypothesis import settings
 from videotools import build_block_font
-
-from afterimage_video.cli.main import main
 
 # Property tests have no deadline: on a busy machine (CI, parallel workers) one example
 # can take longer than hypothesis' default 200 ms, which would fail a correct test.
@@ -19,12 +18,7 @@ def run_cli(capsys: pytest.CaptureFixture[str]):  # type: ignore[no-untyped-def]
     """Run the CLI in-process; returns (exit status, stdout, stderr)."""
 
     def run(*argv: str | Path) -> tuple[int, str, str]:
-        try:
-            status = main([str(arg) for arg in argv])
-        except SystemExit as exit_:
-            status = int(exit_.code or 0)
-        captured = capsys.readouterr()
-        return status, captured.out, captured.err
+        return run_main(argv, capsys)
 
     return run
 

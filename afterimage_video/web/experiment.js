@@ -241,19 +241,8 @@
     }
   }
 
-  const COLUMNS = [
-    "participant",
-    "condition",
-    "block",
-    "trial",
-    "stimulus",
-    "rules",
-    "target",
-    "answer",
-    "correct",
-    "repeats",
-    "timing",
-  ];
+  // The results' columns, as the analysis reads them (web/analysis.py COLUMNS).
+  const COLUMNS = data.columns;
 
   function csvField(value) {
     const text = typeof value === "object" ? JSON.stringify(value) : String(value);

@@ -20,6 +20,7 @@ from afterimage_video.sequences.catalogue import find_preset
 from afterimage_video.sequences.options import render_settings
 from afterimage_video.sequences.presets import load_preset
 from afterimage_video.shapes.target import TextTarget
+from afterimage_video.web.analysis import COLUMNS
 from afterimage_video.web.design import CONDITIONS, ConditionTiming, Design, Stimulus
 from afterimage_video.web.page import grey_hex, page_html, png_data_uri
 from afterimage_video.web.player import segments_data, sequence_segments
@@ -128,6 +129,7 @@ def experiment_data(
         "width": int(size[1]),
         "height": int(size[0]),
         "surround": grey_hex(*triggers_shown),
+        "columns": list(COLUMNS),  # of the results' CSV, which the analysis reads back
         "images": images,
         "stimuli": stimuli,
         "blocks": [

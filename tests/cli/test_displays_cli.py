@@ -7,20 +7,14 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from clirun import run_main
 from errorlines import the_error_line
-
-from afterimage_video.cli.main import main
 
 F6_MINE = [[1, 0.52, 1], [0, 0.3, 1], [0, 0.48, 2], [1, 0.7, 2]]
 
 
 def run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
-    try:
-        status = main(argv)
-    except SystemExit as exit_:
-        status = int(exit_.code or 0)
-    captured = capsys.readouterr()
-    return status, captured.out, captured.err
+    return run_main(argv, capsys)
 
 
 def profile(folder: Path, name: str = "mine", extra: str = "") -> Path:

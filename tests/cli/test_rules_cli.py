@@ -7,10 +7,9 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from clirun import run_main
 from errorlines import the_error_line
 from paper_captions import CAPTIONS
-
-from afterimage_video.cli.main import main
 
 # The JSON keys of the command-line contract (design.md).
 CONTRACT_KEYS = {
@@ -28,12 +27,7 @@ CONTRACT_KEYS = {
 
 
 def run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
-    try:
-        status = main(argv)
-    except SystemExit as exit_:
-        status = int(exit_.code or 0)
-    captured = capsys.readouterr()
-    return status, captured.out, captured.err
+    return run_main(argv, capsys)
 
 
 def show_json(name: str, capsys: pytest.CaptureFixture[str]) -> dict[str, Any]:
