@@ -1,5 +1,3 @@
-import sys
+from afterimage_video.cli.entry import command
 
-from afterimage_video.cli.entry import main
-
-sys.exit(main())
+command()

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import builtins
+import os
 import pydoc
 import subprocess
 import sys
 from typing import Any
 
 import pytest
+from clirun import run_main
 
 from afterimage_video.cli import entry
 
@@ -76,3 +78,38 @@ def test_python_m_runs_the_command_line() -> None:
     )
     assert result.returncode == 2
     assert result.stderr.splitlines()[-1].startswith("afterimage-video: error: ")
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["rules", "show", "f6", "--json"],  # printed, still in the buffer when the run ends
+        ["--help"],  # argparse's SystemExit(0)
+        ["rules", "show", "nope"],  # an error: status 2 and its line
+        ["render", "--nope"],  # argparse's error: status 2
+    ],
+)
+def test_the_command_ends_with_the_runs_status_and_all_it_printed(
+    argv: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    # The command ends its process without Python's tear-down: what the run printed must
+    # still reach the pipes whole, with the status the run gave.
+    expected = run_main(argv, capsys)
+    command = [sys.executable, "-m", "afterimage_video", *argv]
+    result = subprocess.run(command, capture_output=True, text=True)
+    assert (result.returncode, result.stdout, result.stderr) == expected
+    assert expected[1] or expected[2]
+
+
+def test_the_command_leaves_numpys_blas_one_thread_unless_told() -> None:
+    code = (
+        "import os, sys\n"
+        "from afterimage_video.cli import entry\n"
+        "entry.main = lambda: print(os.environ['OPENBLAS_NUM_THREADS']) or 0\n"
+        "entry.command()\n"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert (result.returncode, result.stdout) == (0, "1\n")
+    told = {**os.environ, "OPENBLAS_NUM_THREADS": "2"}
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=told)
+    assert (result.returncode, result.stdout) == (0, "2\n")
