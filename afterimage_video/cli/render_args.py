@@ -130,7 +130,7 @@ def _add_video_options(render_parser: argparse.ArgumentParser) -> None:
     """Timeline and video options of `render`; given ones override a preset's values."""
     from afterimage_video.cli.delivery_options import add_delivery_options, add_exhibition_options
     from afterimage_video.cli.target_options import number_argument
-    from afterimage_video.output.mp4 import DEFAULT_CRF
+    from afterimage_video.output.mp4_options import DEFAULT_CRF
     from afterimage_video.output.timeline import ORDERS
 
     parse_crf = number_argument(limits.crf_problem, "crf {text} is not a number")

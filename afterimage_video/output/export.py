@@ -17,7 +17,7 @@ from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -27,12 +27,15 @@ from afterimage_video.output.atomic import Writer, check_distinct
 from afterimage_video.output.exhibition import Exhibition, with_exhibition_images
 from afterimage_video.output.formats import PNG_SEQUENCE, format_of, known_formats
 from afterimage_video.output.manifest import json_writer, manifest_path, sequence_manifest
-from afterimage_video.output.mp4 import Mp4Options, Mp4Video, encode_video, mp4_writer
+from afterimage_video.output.mp4_options import Mp4Options
 from afterimage_video.output.pngseq import Staged, manifest_of, write_staged
 from afterimage_video.output.timeline import Timeline, Timing, plan
 from afterimage_video.rendering.images import Crosshair, draw_crosshair
 from afterimage_video.rendering.pipeline import Rendered, RenderSettings, render
 from afterimage_video.rendering.viewing import Viewing
+
+if TYPE_CHECKING:
+    from afterimage_video.output.mp4 import Mp4Video
 
 Mask = np.ndarray[Any, np.dtype[np.bool_]]
 RGB = np.ndarray[Any, np.dtype[np.uint8]]
@@ -191,6 +194,9 @@ def _mp4_sequence(
     timing: Timing,
     options: Mp4Options,
 ) -> _Sequence:
+    # Only here: a GIF's or a film's run has no need of the MP4 writer and its H.264 code.
+    from afterimage_video.output.mp4 import mp4_writer
+
     # The greys that must survive lossy coding are the cells' own, not the crosshair's.
     geometry, crosshair = settings.geometry, settings.crosshair
     probes = cell_centre_mask(geometry) & ~crosshair_mask(geometry, crosshair)
@@ -341,6 +347,8 @@ def _encoded(
     output: Path, images: Mapping[str, RGB], timeline: Timeline, options: Mp4Options, probes: Mask
 ) -> Mp4Video:
     """The sequence coded for `output`; an encoder failure names the output it was for."""
+    from afterimage_video.output.mp4 import encode_video
+
     try:
         return encode_video(images, timeline, options, probes)
     except OutputError as error:

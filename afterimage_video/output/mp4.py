@@ -40,6 +40,7 @@ from afterimage_video.errors import InputError, OutputError
 from afterimage_video.output.encoders import ffmpeg_exe
 from afterimage_video.output.framerate import fps_text, frame_duration_ticks
 from afterimage_video.output.h264 import StillStream, annex_b, same_parameter_sets, still_stream
+from afterimage_video.output.mp4_options import LOWEST_BROWSER_CRF, Mp4Options
 from afterimage_video.output.piping import run_fed, run_ffmpeg, run_on_piped_inputs
 from afterimage_video.output.timeline import Timeline
 from afterimage_video.output.yuv import (
@@ -50,23 +51,6 @@ from afterimage_video.output.yuv import (
 
 RGB = np.ndarray[Any, np.dtype[np.uint8]]
 
-PROFILES = ("browser", "exact")
-PRESETS = (
-    "ultrafast",
-    "superfast",
-    "veryfast",
-    "faster",
-    "fast",
-    "medium",
-    "slow",
-    "slower",
-    "veryslow",
-    "placebo",
-)
-DEFAULT_CRF = 18.0
-# x264 codes crf below 1 losslessly, which needs High 4:4:4 Predictive, a profile browsers
-# do not play: 1 is the lowest crf of the browser profile (its greys are then within 2/255).
-LOWEST_BROWSER_CRF = 1.0
 CRF_STEP = 2.0  # how far each retry lowers the crf when a probe decodes too far off
 MAX_GREY_ERROR = 2.0  # /255, at every probe pixel after decoding (browser profile)
 # Memory per pixel of one more keyframe encoder (and its decoder) in an ffmpeg run,
@@ -74,36 +58,6 @@ MAX_GREY_ERROR = 2.0  # /255, at every probe pixel after decoding (browser profi
 # coded together in one run while their sum stays under the budget.
 ENCODER_BYTES_PER_PIXEL = 14
 ENCODER_MEMORY_BUDGET = 320 * 2**20
-
-
-@dataclass(frozen=True)
-class Mp4Options:
-    profile: str = "browser"
-    crf: float = DEFAULT_CRF
-    preset: str = "medium"
-    keyframe_seconds: Fraction = Fraction(2)
-    timecode: str | None = None  # a start timecode track, HH:MM:SS:FF
-
-    def __post_init__(self) -> None:
-        if self.profile not in PROFILES:
-            message = f"MP4 profile {self.profile!r} is not one of {', '.join(PROFILES)}"
-            raise InputError(message)
-        if not 0 <= self.crf <= 51:
-            message = f"crf {self.crf:g} is outside 0..51"
-            raise InputError(message)
-        if self.profile == "browser" and self.crf < LOWEST_BROWSER_CRF:
-            message = (
-                f"crf {self.crf:g}: the browser profile's lowest is {LOWEST_BROWSER_CRF:g}"
-                " (below it x264 codes losslessly, which browsers cannot play);"
-                " use --profile exact for lossless video"
-            )
-            raise InputError(message)
-        if self.preset not in PRESETS:
-            message = f"x264 preset {self.preset!r} is not one of {', '.join(PRESETS)}"
-            raise InputError(message)
-        if self.keyframe_seconds <= 0:
-            message = f"keyframe interval {float(self.keyframe_seconds):g} s must be more than 0"
-            raise InputError(message)
 
 
 def check_size(width: int, height: int, options: Mp4Options) -> None:

@@ -15,7 +15,8 @@ from typing import IO
 from afterimage_video.errors import InputError
 from afterimage_video.output.encoders import ffmpeg_exe
 from afterimage_video.output.framerate import fps_text
-from afterimage_video.output.mp4 import Mp4Options, encoder_arguments
+from afterimage_video.output.mp4 import encoder_arguments
+from afterimage_video.output.mp4_options import Mp4Options
 from afterimage_video.output.piping import run_fed
 from afterimage_video.output.stills import RGB, png_writer
 from afterimage_video.output.timeline import Timeline

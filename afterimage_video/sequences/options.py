@@ -21,8 +21,8 @@ from afterimage_video.limits import seconds_text, total_text
 from afterimage_video.output.export import VideoRequest
 from afterimage_video.output.formats import CRF_PROFILES, default_profile, profile_problem
 from afterimage_video.output.framerate import fps_shown
-from afterimage_video.output.mp4 import DEFAULT_CRF, Mp4Options
-from afterimage_video.output.mp4 import PROFILES as MP4_PROFILES
+from afterimage_video.output.mp4_options import DEFAULT_CRF, Mp4Options
+from afterimage_video.output.mp4_options import PROFILES as MP4_PROFILES
 from afterimage_video.output.timeline import (
     DEFAULT_FPS,
     Timing,

@@ -26,7 +26,8 @@ from afterimage_video.output.atomic import Writer
 from afterimage_video.output.export import cell_centre_mask, crosshair_mask
 from afterimage_video.output.framerate import fps_number
 from afterimage_video.output.manifest import json_writer
-from afterimage_video.output.mp4 import Mp4Options, encode_video, mp4_writer
+from afterimage_video.output.mp4 import encode_video, mp4_writer
+from afterimage_video.output.mp4_options import Mp4Options
 from afterimage_video.output.timeline import DEFAULT_FPS, Segment, Timeline, frame_at
 from afterimage_video.rendering.encode import encode_sequence
 from afterimage_video.rendering.images import bias_image, draw_crosshair, trigger_image

@@ -20,7 +20,8 @@ from afterimage_video.output.framerate import (
     parse_fps,
     toml_fps,
 )
-from afterimage_video.output.mp4 import Mp4Options, write_mp4
+from afterimage_video.output.mp4 import write_mp4
+from afterimage_video.output.mp4_options import Mp4Options
 from afterimage_video.output.timeline import Segment, Timeline, Timing, plan
 
 NTSC_FILM = Fraction(24000, 1001)

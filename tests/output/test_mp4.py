@@ -29,7 +29,8 @@ from afterimage_video.cli.main import main
 from afterimage_video.errors import InputError, OutputError
 from afterimage_video.grid import Geometry
 from afterimage_video.output import h264, mp4, yuv
-from afterimage_video.output.mp4 import Mp4Options, chunk_lengths, write_mp4
+from afterimage_video.output.mp4 import chunk_lengths, write_mp4
+from afterimage_video.output.mp4_options import Mp4Options
 from afterimage_video.output.timeline import Timing, plan
 from afterimage_video.rendering.pipeline import RenderSettings, render
 from afterimage_video.shapes.target import TextTarget
