@@ -1,6 +1,6 @@
-"""Animated GIF through Pillow: one frame per segment, exact colours, durations in 10 ms steps.
+"""Animated GIF: one frame per segment, exact colours, durations in 10 ms steps.
 
-Each frame is handed to Pillow already in palette mode, with a palette made of
+Each frame is coded by Pillow already in palette mode, with a palette made of
 exactly the colours the image holds (its greys, the crosshair's black and
 green), so nothing is quantised or dithered and decoded pixels equal the
 stills. GIF stores frame delays in 10 ms steps; a segment whose duration is not
@@ -13,14 +13,15 @@ from 0 to 255, and the crosshair adds its green. Such an image is fitted by
 centres, crosshair) are kept, and the least-used other greys are merged into a
 kept neighbour 1/255 away until 256 remain; a note and the manifest say so.
 Two segments in a row that show the very same picture (two targets that
-happen to give one trigger image) become one frame of their summed duration,
-as Pillow stores them; the manifest still lists both segments.
+happen to give one trigger image) become one frame of their summed duration;
+the manifest still lists both segments.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+import struct
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass, replace
 from fractions import Fraction
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -187,7 +188,7 @@ def fit_palette(image: RGB, exact: np.ndarray[Any, np.dtype[np.bool_]]) -> tuple
     1/255 away), which is kept from then on so that no pixel moves twice.
     An image that already fits is returned as it is.
     """
-    if image_colours(image) is not None:
+    if paletted(image) is not None:
         return image, ColourMerge((), 0, 0)
     packed = _packed(image)
     colours, counts = np.unique(packed, return_counts=True)
@@ -203,15 +204,20 @@ def fit_palette(image: RGB, exact: np.ndarray[Any, np.dtype[np.bool_]]) -> tuple
 
 def fit_images(
     images: Mapping[str, RGB], exact: np.ndarray[Any, np.dtype[np.bool_]]
-) -> tuple[dict[str, RGB], dict[str, ColourMerge]]:
-    """Every image fitted to a GIF palette; the merges made, by image (none if all fit)."""
-    fitted: dict[str, RGB] = {}
+) -> tuple[dict[str, Paletted], dict[str, ColourMerge]]:
+    """Every image as a GIF frame, fitted to a palette where it has too many colours; the
+    merges made, by image (none if all fit)."""
+    frames: dict[str, Paletted] = {}
     merges: dict[str, ColourMerge] = {}
     for name, image in images.items():
-        fitted[name], merge = fit_palette(image, exact)
-        if merge.merged:
-            merges[name] = merge
-    return fitted, merges
+        frame = paletted(image)
+        if frame is None:
+            fitted, merges[name] = fit_palette(image, exact)
+            frame = paletted(fitted)
+        if frame is None:  # cannot happen: fitting leaves at most MAX_COLOURS
+            raise OutputError(f"{name}: fitting left more than {MAX_COLOURS} colours")
+        frames[name] = frame
+    return frames, merges
 
 
 def merge_note(image: str, merge: ColourMerge) -> str:
@@ -225,79 +231,189 @@ def merge_note(image: str, merge: ColourMerge) -> str:
     )
 
 
-def image_colours(image: RGB) -> np.ndarray[Any, np.dtype[np.uint32]] | None:
-    """The image's colours as 0xRRGGBB, rising; None if there are more than a GIF frame holds.
+@dataclass(frozen=True)
+class Paletted:
+    """An image as a GIF frame stores it: its colours as 0xRRGGBB, rising (at most 256),
+    and each pixel's index among them."""
 
-    Pillow counts them in one pass (a hash of the colours seen), where sorting
-    every pixel would take ten times as long.
+    colours: np.ndarray[Any, np.dtype[np.uint32]]
+    indices: np.ndarray[Any, np.dtype[np.uint8]]
+
+    def pillow_image(self, box: tuple[int, int, int, int] | None = None) -> Image.Image:
+        """A palette-mode image of these indices (those in `box`, if given) and colours."""
+        from PIL import Image
+
+        indices = self.indices
+        if box is not None:
+            left, top, right, bottom = box
+            indices = indices[top:bottom, left:right]
+        height, width = indices.shape
+        image = Image.frombytes("P", (width, height), np.ascontiguousarray(indices).tobytes())
+        image.putpalette(_unpacked(self.colours).astype(np.uint8).tobytes())
+        return image
+
+
+def _non_grey(image: RGB) -> np.ndarray[Any, np.dtype[np.bool_]]:
+    """True where a pixel's red, green and blue are not all one, found by comparing each of
+    the image's bytes (R G B R G B ...) with the next: two passes over contiguous bytes, where
+    comparing the channels' strided views takes twice as long."""
+    flat = np.ascontiguousarray(image).reshape(-1)
+    step = flat[1:] != flat[:-1]
+    others: np.ndarray[Any, np.dtype[np.bool_]] = step[0::3] | step[1::3]
+    return others.reshape(image.shape[:2])
+
+
+def paletted(image: RGB) -> Paletted | None:
+    """The image's colours and each pixel's index among them; None if it has more colours
+    than a GIF frame holds.
+
+    The images are greys but for the crosshair's few pixels, so a grey is counted
+    and looked up by its one byte, and only the other pixels by their colour.
     """
     from PIL import Image
 
-    counted = Image.fromarray(image, mode="RGB").getcolors(MAX_COLOURS)
-    if counted is None:
+    red = np.ascontiguousarray(image[..., 0])
+    others = _non_grey(image)
+    other_rows = np.flatnonzero(others.any(axis=1))  # few: searched row by row
+    other_pixels = _packed(image[other_rows][others[other_rows]])
+    # Pillow counts a byte's values in one pass, where numpy's bincount widens each first.
+    grey_counts = np.array(Image.fromarray(red).histogram(), dtype=np.int64)
+    np.subtract.at(grey_counts, image[other_rows, :, 0][others[other_rows]], 1)
+    greys = np.flatnonzero(grey_counts).astype(np.uint32) * 0x10101  # 0xGGGGGG = G * 0x010101
+    colours = np.union1d(greys, other_pixels).astype(np.uint32)
+    if len(colours) > MAX_COLOURS:
         return None
-    # An RGB image's colours are (r, g, b) tuples; Pillow's types also allow one band's ints.
-    packed = [(c[0] << 16) | (c[1] << 8) | c[2] for _, c in counted if isinstance(c, tuple)]
-    return np.array(sorted(packed), dtype=np.uint32)
+    index_of_grey = np.zeros(256, dtype=np.uint8)
+    index_of_grey[greys // 0x10101] = np.searchsorted(colours, greys)
+    indices = np.take(index_of_grey, red)
+    if len(other_pixels):
+        rows = indices[other_rows]
+        rows[others[other_rows]] = np.searchsorted(colours, other_pixels)
+        indices[other_rows] = rows
+    return Paletted(colours, indices)
 
 
-def palette_indices(image: RGB, colours: np.ndarray[Any, np.dtype[np.uint32]]) -> Any:
-    """Each pixel's position in `colours` (all the image's colours, rising).
-
-    The images are greys but for the crosshair's few pixels, so a grey's index
-    is looked up by its value alone, and only the other pixels are searched for.
-    """
-    red = image[..., 0]
-    grey = (image[..., 1] == red) & (image[..., 2] == red)
-    by_grey = np.zeros(256, dtype=np.uint8)
-    grey_colours = np.flatnonzero(colours % 0x10101 == 0)  # 0xGGGGGG = G * 0x010101
-    by_grey[colours[grey_colours] // 0x10101] = grey_colours
-    indices = by_grey[red]
-    others = ~grey
-    if others.any():
-        indices[others] = np.searchsorted(colours, _packed(image[others]))
-    return indices
-
-
-def palette_image(image: RGB) -> Image.Image:
-    """A palette-mode image whose palette is exactly the image's colours, in rising order."""
-    from PIL import Image
-
-    colours = image_colours(image)
-    if colours is None:
+def palette_frame(image: RGB) -> Paletted:
+    """The image as a GIF frame, its palette exactly its colours; refused if it has too many."""
+    frame = paletted(image)
+    if frame is None:
         count = len(np.unique(_packed(image)))
         message = (
             f"the image holds {count} colours, more than a GIF frame's {MAX_COLOURS};"
             " write MP4 instead, or use fewer blur levels"
         )
         raise OutputError(message)
-    size = (image.shape[1], image.shape[0])
-    result = Image.frombytes("P", size, palette_indices(image, colours).tobytes())
-    result.putpalette(_unpacked(colours).astype(np.uint8).tobytes())
-    return result
+    return frame
 
 
-def write_gif(path: Path, images: Mapping[str, RGB], plan: GifPlan) -> None:
-    frames = {name: palette_image(images[name]) for name in {f.image for f in plan.frames}}
-    pictures = [frames[frame.image] for frame in plan.frames]
-    options: dict[str, Any] = {
-        "format": "GIF",
-        "save_all": True,
-        "append_images": pictures[1:],
-        "duration": [frame.centiseconds * 10 for frame in plan.frames],
-        "optimize": False,
-        "disposal": 1,
-    }
-    # GIF's loop count is repeats after the first play; no count means play once.
-    if plan.loop == 0:
-        options["loop"] = 0
-    elif plan.loop > 1:
-        options["loop"] = plan.loop - 1
-    pictures[0].save(path, **options)
+Box = tuple[int, int, int, int]  # left, top, right, bottom
 
 
-def gif_writer(images: Mapping[str, RGB], plan: GifPlan) -> Callable[[Path], None]:
+@dataclass(frozen=True)
+class ShownFrame:
+    """A frame as the file stores it: the part of its image that changed (all of it for the
+    first), over the picture before, for its delay."""
+
+    image: str
+    centiseconds: int
+    box: Box
+
+
+def _whole(frame: Paletted) -> Box:
+    height, width = frame.indices.shape
+    return 0, 0, width, height
+
+
+def changed_box(before: Paletted, after: Paletted) -> Box | None:
+    """The smallest box holding every pixel that `after` shows in another colour than
+    `before`; None if there is none.
+
+    When the image's edges change on all four sides the box is the whole image,
+    known from those few pixels alone (as it is from a bias image to its trigger).
+    """
+
+    def changed(rows: Any, columns: Any) -> Any:
+        was = before.colours[before.indices[rows, columns]]
+        return was != after.colours[after.indices[rows, columns]]
+
+    everywhere = slice(None)
+    edges = [changed(0, everywhere), changed(-1, everywhere)]
+    edges += [changed(everywhere, 0), changed(everywhere, -1)]
+    if all(edge.any() for edge in edges):
+        return _whole(after)
+    every = changed(everywhere, everywhere)
+    rows = np.flatnonzero(every.any(axis=1))
+    if rows.size == 0:
+        return None
+    columns = np.flatnonzero(every.any(axis=0))
+    return int(columns[0]), int(rows[0]), int(columns[-1]) + 1, int(rows[-1]) + 1
+
+
+def shown_frames(frames: Mapping[str, Paletted], plan: GifPlan) -> list[ShownFrame]:
+    """The frames as the file stores them. Each after the first holds only the box that
+    changed (it stays in place over the picture before); two in a row that show the very
+    same picture become one of their summed duration, where that fits the 16-bit field."""
+    shown: list[ShownFrame] = []
+    for frame in plan.frames:
+        current = frames[frame.image]
+        if not shown:
+            shown.append(ShownFrame(frame.image, frame.centiseconds, _whole(current)))
+            continue
+        last = shown[-1]
+        box = changed_box(frames[last.image], current)
+        total = last.centiseconds + frame.centiseconds
+        if box is None and total <= MAX_CENTISECONDS:
+            shown[-1] = replace(last, centiseconds=total)
+            continue
+        shown.append(ShownFrame(frame.image, frame.centiseconds, box or _whole(current)))
+    return shown
+
+
+def _loop_extension(loop: int) -> bytes:
+    """The NETSCAPE2.0 block: GIF's count is repeats after the first play, 0 forever; a GIF
+    without the block plays once."""
+    if loop == 1:
+        return b""
+    repeats = 0 if loop == 0 else loop - 1
+    return b"!\xff\x0bNETSCAPE2.0\x03\x01" + struct.pack("<H", repeats) + b"\x00"
+
+
+def gif_bytes(frames: Mapping[str, Paletted], plan: GifPlan) -> Iterator[bytes]:
+    """The GIF file, block by block.
+
+    Each frame carries its own colour table and delay and stays in place under
+    the next (disposal 1). Pillow codes each frame's pixels (LZW); the file
+    around them is written here, since Pillow's animated writer compares every
+    pair of frames in full to find what changed, a third of the writing time,
+    where :func:`changed_box` mostly needs to look at the edges alone.
+    """
+    from PIL import GifImagePlugin
+
+    height, width = frames[plan.frames[0].image].indices.shape
+    # No global colour table: every frame has its own.
+    yield b"GIF89a" + struct.pack("<HHBBB", width, height, 0, 0, 0)
+    yield _loop_extension(plan.loop)
+    for frame in shown_frames(frames, plan):
+        left, top = frame.box[:2]
+        picture = frames[frame.image].pillow_image(frame.box)
+        yield from GifImagePlugin.getdata(
+            picture,
+            offset=(left, top),
+            duration=frame.centiseconds * 10,
+            disposal=1,
+            include_color_table=True,
+        )
+    yield b";"
+
+
+def write_gif(path: Path, frames: Mapping[str, Paletted], plan: GifPlan) -> None:
+    with path.open("wb") as file:
+        for block in gif_bytes(frames, plan):
+            file.write(block)
+
+
+def gif_writer(frames: Mapping[str, Paletted], plan: GifPlan) -> Callable[[Path], None]:
     def write(path: Path) -> None:
-        write_gif(path, images, plan)
+        write_gif(path, frames, plan)
 
     return write

@@ -68,6 +68,21 @@ def test_a_word_render_loads_no_drawing_or_bitmap_reader(tmp_path: Path) -> None
     assert "afterimage_video.output.mp4" in modules
 
 
+MP4_WRITER = ("afterimage_video.output.mp4", "afterimage_video.output.h264")
+MP4_WRITER += ("afterimage_video.output.cabac", "afterimage_video.output.yuv")
+
+
+@pytest.mark.slow
+def test_a_gif_render_loads_no_mp4_writer_and_pillow_only_to_code_it(tmp_path: Path) -> None:
+    out = tmp_path / "hello.gif"
+    modules = loaded_modules(["render", "--text", "hi", *SMALL, "-o", str(out)], tmp_path)
+    assert out.stat().st_size > 0
+    assert loaded_any(modules, *MP4_WRITER, "afterimage_video.output.piping") == []
+    # Pillow codes the frames; its other formats' plugins (loaded by Image.save) are not.
+    assert {"afterimage_video.output.gif", "PIL.GifImagePlugin"} <= modules
+    assert loaded_any(modules, "PIL.PngImagePlugin", "PIL.JpegImagePlugin") == []
+
+
 @pytest.mark.slow
 def test_a_word_in_another_font_loads_fonttools_and_freetype(
     tmp_path: Path, block_font: Path

@@ -4,23 +4,38 @@ from __future__ import annotations
 
 import json
 import re
+import subprocess
 from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
 import pytest
 from PIL import Image, ImageSequence
+from probe import decoded_frames, ffprobe_exe
 from videotools import default_crosshair, every_cell_centre, sequence_images
 
 from afterimage_video.cli.main import main
 from afterimage_video.errors import InputError, OutputError
 from afterimage_video.grid import Geometry
 from afterimage_video.output.export import cell_centre_mask, crosshair_mask
-from afterimage_video.output.gif import MAX_COLOURS, fit_palette, gif_plan, palette_image, write_gif
-from afterimage_video.output.timeline import Timing, plan
+from afterimage_video.output.gif import (
+    MAX_COLOURS,
+    Paletted,
+    changed_box,
+    fit_palette,
+    gif_plan,
+    palette_frame,
+    shown_frames,
+    write_gif,
+)
+from afterimage_video.output.timeline import Segment, Timeline, Timing, plan
 from afterimage_video.rendering.images import Crosshair
 
 GEOMETRY = Geometry(200, 150, 25)
+
+
+def frames_of(images: dict[str, np.ndarray]) -> dict[str, Paletted]:
+    return {name: palette_frame(image) for name, image in images.items()}
 
 
 def read_gif(path: Path) -> tuple[Image.Image, list[np.ndarray], list[int]]:
@@ -36,7 +51,7 @@ def test_decoded_frames_equal_the_stills_with_one_frame_per_segment(tmp_path: Pa
     images, _ = sequence_images(GEOMETRY, triggers=2, blur=13)
     timeline = plan(Timing(), 2).timeline
     path = tmp_path / "out.gif"
-    write_gif(path, images, gif_plan(timeline))
+    write_gif(path, frames_of(images), gif_plan(timeline))
     gif, frames, durations = read_gif(path)
     assert len(frames) == 3
     for frame, name in zip(frames, ["bias", "trigger-1", "trigger-2"], strict=True):
@@ -48,7 +63,7 @@ def test_decoded_frames_equal_the_stills_with_one_frame_per_segment(tmp_path: Pa
 def test_the_palette_holds_the_exact_greys_and_the_crosshair_green(tmp_path: Path) -> None:
     images, _ = sequence_images(GEOMETRY, blur=13)
     path = tmp_path / "out.gif"
-    write_gif(path, images, gif_plan(plan(Timing(), 1).timeline))
+    write_gif(path, frames_of(images), gif_plan(plan(Timing(), 1).timeline))
     gif = Image.open(path)
     palette = np.array(gif.getpalette(), dtype=np.uint8).reshape(-1, 3)
     stored = {tuple(colour) for colour in palette.tolist()}
@@ -57,10 +72,85 @@ def test_the_palette_holds_the_exact_greys_and_the_crosshair_green(tmp_path: Pat
     assert wanted <= stored
 
 
+def timeline_of(*segments: tuple[str, int]) -> Timeline:
+    """A timeline at 100 fps, so that a segment's frames are its centiseconds."""
+    starts = np.cumsum([0] + [count for _, count in segments])
+    parts = [
+        Segment(name, int(start), count)
+        for (name, count), start in zip(segments, starts, strict=False)
+    ]
+    return Timeline(Fraction(100), tuple(parts))
+
+
+def debian_decoded(path: Path, size: tuple[int, int]) -> tuple[list[np.ndarray], list[int]]:
+    """The frames and delays (centiseconds) Debian's ffmpeg and ffprobe read from a GIF."""
+    raw = decoded_frames(path, "rgb24", "-fps_mode", "passthrough")
+    width, height = size
+    frames = list(np.frombuffer(raw, dtype=np.uint8).reshape(-1, height, width, 3))
+    command = [ffprobe_exe(), "-v", "error", "-select_streams", "v:0", "-of", "csv=p=0"]
+    command += ["-show_entries", "packet=duration", str(path)]
+    listed = subprocess.run(command, capture_output=True, text=True, check=True).stdout
+    return frames, [int(line) for line in listed.split()]
+
+
+def test_a_later_trigger_is_stored_as_the_box_that_changed_and_decodes_whole(
+    tmp_path: Path,
+) -> None:
+    images, _ = sequence_images(GEOMETRY, triggers=1, blur=13)
+    changed = images["trigger-1"].copy()
+    changed[40:70, 30:90] = images["bias"][40:70, 30:90]
+    images["trigger-2"] = changed
+    frames = frames_of(images)
+    plan = gif_plan(timeline_of(("bias", 200), ("trigger-1", 50), ("trigger-2", 70)))
+    assert [frame.box for frame in shown_frames(frames, plan)] == [
+        (0, 0, 200, 150),
+        (0, 0, 200, 150),
+        changed_box(frames["trigger-1"], frames["trigger-2"]),
+    ]
+    left, top, right, bottom = changed_box(frames["trigger-1"], frames["trigger-2"]) or (0,) * 4
+    assert 30 <= left < right <= 90 and 40 <= top < bottom <= 70
+    path = tmp_path / "out.gif"
+    write_gif(path, frames, plan)
+    _, pillow_frames, durations = read_gif(path)
+    debian_frames, debian_delays = debian_decoded(path, (200, 150))
+    for decoded in (pillow_frames, debian_frames):
+        assert len(decoded) == 3
+        for frame, name in zip(decoded, ["bias", "trigger-1", "trigger-2"], strict=True):
+            assert np.array_equal(frame, images[name])
+    assert durations == [2000, 500, 700] and debian_delays == [200, 50, 70]
+
+
+def test_two_segments_showing_one_picture_are_one_frame_of_their_summed_delay(
+    tmp_path: Path,
+) -> None:
+    images, _ = sequence_images(GEOMETRY, triggers=1)
+    images["trigger-2"] = images["trigger-1"].copy()  # two targets, one trigger image
+    frames = frames_of(images)
+    timeline = timeline_of(("bias", 300), ("trigger-1", 150), ("trigger-2", 500))
+    path = tmp_path / "out.gif"
+    write_gif(path, frames, gif_plan(timeline))
+    _, decoded, durations = read_gif(path)
+    assert len(decoded) == 2 and durations == [3000, 6500]
+    assert np.array_equal(decoded[1], images["trigger-2"])
+    # Past the 16-bit delay field the picture is stored twice, each with its own delay.
+    long = timeline_of(("bias", 300), ("trigger-1", 40000), ("trigger-2", 30000))
+    assert [f.centiseconds for f in shown_frames(frames, gif_plan(long))] == [300, 40000, 30000]
+
+
+def test_the_whole_box_is_known_from_the_edges_and_none_when_nothing_changed() -> None:
+    images, _ = sequence_images(GEOMETRY, triggers=1)
+    frames = frames_of(images)
+    assert changed_box(frames["bias"], frames["trigger-1"]) == (0, 0, 200, 150)
+    assert changed_box(frames["bias"], frames["bias"]) is None
+    one_pixel = images["bias"].copy()
+    one_pixel[149, 0] = 255 - one_pixel[149, 0]
+    assert changed_box(frames["bias"], palette_frame(one_pixel)) == (0, 149, 1, 150)
+
+
 def test_normal_viewing_puts_the_trigger_first(tmp_path: Path) -> None:
     images, _ = sequence_images(GEOMETRY)
     path = tmp_path / "out.gif"
-    write_gif(path, images, gif_plan(plan(Timing(order="normal"), 1).timeline))
+    write_gif(path, frames_of(images), gif_plan(plan(Timing(order="normal"), 1).timeline))
     _, frames, durations = read_gif(path)
     assert np.array_equal(frames[0], images["trigger-1"])
     assert np.array_equal(frames[1], images["bias"])
@@ -80,7 +170,7 @@ def test_durations_off_the_10_ms_grid_are_rounded_and_reported() -> None:
 def test_loop_n_plays_the_sequence_n_times(tmp_path: Path, plays: int, stored: int) -> None:
     images, _ = sequence_images(GEOMETRY)
     path = tmp_path / "out.gif"
-    write_gif(path, images, gif_plan(plan(Timing(), 1).timeline, loop=plays))
+    write_gif(path, frames_of(images), gif_plan(plan(Timing(), 1).timeline, loop=plays))
     # GIF stores the repeats after the first play.
     assert Image.open(path).info["loop"] == stored
 
@@ -88,7 +178,7 @@ def test_loop_n_plays_the_sequence_n_times(tmp_path: Path, plays: int, stored: i
 def test_loop_1_plays_once_without_a_loop_extension(tmp_path: Path) -> None:
     images, _ = sequence_images(GEOMETRY)
     path = tmp_path / "out.gif"
-    write_gif(path, images, gif_plan(plan(Timing(), 1).timeline, loop=1))
+    write_gif(path, frames_of(images), gif_plan(plan(Timing(), 1).timeline, loop=1))
     assert "loop" not in Image.open(path).info
 
 
@@ -102,7 +192,7 @@ def test_an_image_with_more_than_256_colours_is_refused() -> None:
     image[..., 0] = np.arange(400).reshape(20, 20) % 256
     image[..., 1] = np.arange(400).reshape(20, 20) // 256
     with pytest.raises(OutputError, match="more than a GIF frame's 256"):
-        palette_image(image)
+        palette_frame(image)
 
 
 def test_the_exact_pixels_are_the_cell_centres_and_the_crosshair() -> None:
