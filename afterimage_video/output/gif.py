@@ -42,6 +42,8 @@ MAX_CENTISECONDS = 0xFFFF  # a 16-bit field
 
 @dataclass(frozen=True)
 class GifFrame:
+    """One segment as a GIF frame: its image and how long it shows."""
+
     image: str
     centiseconds: int
 
@@ -64,6 +66,8 @@ class ColourMerge:
 
 @dataclass(frozen=True)
 class GifPlan:
+    """The frames, the loop and the notes on rounding their delays."""
+
     frames: tuple[GifFrame, ...]
     loop: int  # plays: 0 forever, N the whole sequence N times
     notes: tuple[str, ...]
@@ -309,16 +313,6 @@ def palette_frame(image: RGB) -> Paletted:
 Box = tuple[int, int, int, int]  # left, top, right, bottom
 
 
-@dataclass(frozen=True)
-class ShownFrame:
-    """A frame as the file stores it: the part of its image that changed (all of it for the
-    first), over the picture before, for its delay."""
-
-    image: str
-    centiseconds: int
-    box: Box
-
-
 def _whole(frame: Paletted) -> Box:
     height, width = frame.indices.shape
     return 0, 0, width, height
@@ -349,23 +343,24 @@ def changed_box(before: Paletted, after: Paletted) -> Box | None:
     return int(columns[0]), int(rows[0]), int(columns[-1]) + 1, int(rows[-1]) + 1
 
 
-def shown_frames(frames: Mapping[str, Paletted], plan: GifPlan) -> list[ShownFrame]:
-    """The frames as the file stores them. Each after the first holds only the box that
-    changed (it stays in place over the picture before); two in a row that show the very
-    same picture become one of their summed duration, where that fits the 16-bit field."""
-    shown: list[ShownFrame] = []
+def shown_frames(frames: Mapping[str, Paletted], plan: GifPlan) -> list[tuple[GifFrame, Box]]:
+    """The frames as the file stores them, each with the box of its image it holds. Each
+    after the first holds only the box that changed (it stays in place over the picture
+    before); two in a row that show the very same picture become one of their summed
+    duration, where that fits the 16-bit field."""
+    shown: list[tuple[GifFrame, Box]] = []
     for frame in plan.frames:
         current = frames[frame.image]
         if not shown:
-            shown.append(ShownFrame(frame.image, frame.centiseconds, _whole(current)))
+            shown.append((frame, _whole(current)))
             continue
-        last = shown[-1]
+        last, last_box = shown[-1]
         box = changed_box(frames[last.image], current)
         total = last.centiseconds + frame.centiseconds
         if box is None and total <= MAX_CENTISECONDS:
-            shown[-1] = replace(last, centiseconds=total)
+            shown[-1] = (replace(last, centiseconds=total), last_box)
             continue
-        shown.append(ShownFrame(frame.image, frame.centiseconds, box or _whole(current)))
+        shown.append((frame, box or _whole(current)))
     return shown
 
 
@@ -393,9 +388,9 @@ def gif_bytes(frames: Mapping[str, Paletted], plan: GifPlan) -> Iterator[bytes]:
     # No global colour table: every frame has its own.
     yield b"GIF89a" + struct.pack("<HHBBB", width, height, 0, 0, 0)
     yield _loop_extension(plan.loop)
-    for frame in shown_frames(frames, plan):
-        left, top = frame.box[:2]
-        picture = frames[frame.image].pillow_image(frame.box)
+    for frame, box in shown_frames(frames, plan):
+        left, top = box[:2]
+        picture = frames[frame.image].pillow_image(box)
         yield from GifImagePlugin.getdata(
             picture,
             offset=(left, top),

@@ -29,6 +29,8 @@ LOWEST_BROWSER_CRF = 1.0
 
 @dataclass(frozen=True)
 class Mp4Options:
+    """The MP4 profile, its crf and x264 preset, the keyframe interval, a start timecode."""
+
     profile: str = "browser"
     crf: float = DEFAULT_CRF
     preset: str = "medium"

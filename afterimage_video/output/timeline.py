@@ -115,6 +115,8 @@ class Timing:
 
 @dataclass(frozen=True)
 class Planned:
+    """A timing laid out on frames: the timeline, notes on rounding, and its plays."""
+
     timeline: Timeline
     notes: tuple[str, ...]  # things the user should know: rounding to whole frames
     plays: int = 1  # how many times the sequence plays (a duration asks for whole plays)

@@ -124,14 +124,31 @@ def _cell_windows(length: int, start: int, m: int, n: int) -> tuple[Any, Any, An
     return first, count, last, n - count
 
 
+def _distinct_windows(length: int, start: int, m: int, n: int) -> tuple[Any, ...]:
+    """:func:`_cell_windows` for the distinct windows alone, and which of them each pixel's is.
+
+    Windows inside one cell are the same for every pixel of the cell whose
+    window does not reach the next, and equal windows are neighbours, so they
+    are found by where a window differs from the one before.
+    """
+    first, count, last, rest = _cell_windows(length, start, m, n)
+    differs = np.ones(length, dtype=bool)
+    differs[1:] = (first[1:] != first[:-1]) | (count[1:] != count[:-1]) | (last[1:] != last[:-1])
+    which = np.cumsum(differs) - 1
+    return first[differs], count[differs], last[differs], rest[differs], which
+
+
 def blurred_cells(cells: Grey, geometry: Geometry, n: int) -> Grey:
     """box_blur(cells_to_pixels(cells, geometry), n), computed from the cells themselves.
 
     A pixel's window covers at most two cells each way (n <= m), so its sum
     is the cells' greys times how many of its pixels fall in each: the
-    columns' sums first, on one column a cell, then the rows' on the whole
-    image. The same integers as box_blur's, in a few passes over the pixels
-    instead of a dozen; the mean is then looked up, rounded half up as there.
+    columns' sums first, on one column a cell, then the rows'. Only the
+    distinct windows are summed (a row of pixels whose windows lie in one
+    cell row is the same row): some half of the rows and of the columns at the
+    paper's 25 px and blur 13. The mean is then looked up, rounded half up as
+    box_blur rounds, and the distinct rows and columns are laid out on the image.
+    The same integers as box_blur's, in a few passes instead of a dozen.
     """
     if n == 1:
         return cells_to_pixels(cells, geometry)
@@ -139,10 +156,11 @@ def blurred_cells(cells: Grey, geometry: Geometry, n: int) -> Grey:
     # int32 holds the sums (at most 255 n^2) up to n = 2902; beyond, int64.
     kind = np.int32 if 255 * area < 2**31 else np.int64
     x0, y0 = geometry.origin
-    top, top_count, bottom, bottom_count = _cell_windows(geometry.height, y0, geometry.square, n)
+    m = geometry.square
+    top, top_count, bottom, bottom_count, row_of = _distinct_windows(geometry.height, y0, m, n)
     values = cells.astype(kind)
     columns = values[top] * top_count[:, np.newaxis] + values[bottom] * bottom_count[:, np.newaxis]
-    left, left_count, right, right_count = _cell_windows(geometry.width, x0, geometry.square, n)
+    left, left_count, right, right_count, column_of = _distinct_windows(geometry.width, x0, m, n)
     sums = np.take(columns, left, axis=1)
     sums *= left_count
     more = np.take(columns, right, axis=1)
@@ -150,17 +168,19 @@ def blurred_cells(cells: Grey, geometry: Geometry, n: int) -> Grey:
     sums += more
     if area <= MEAN_TABLE_AREA:  # every mean looked up: one pass, not three
         means = ((2 * np.arange(255 * area + 1) + area) // (2 * area)).astype(np.uint8)
-        blurred: Grey = means[sums]
-        return blurred
-    sums *= 2
-    sums += area
-    sums //= 2 * area
-    rounded: Grey = sums.astype(np.uint8)
-    return rounded
+        distinct: Grey = means[sums]
+    else:
+        sums *= 2
+        sums += area
+        sums //= 2 * area
+        distinct = sums.astype(np.uint8)
+    blurred: Grey = np.take(np.take(distinct, column_of, axis=1), row_of, axis=0)
+    return blurred
 
 
 def grey_to_rgb(grey: Grey) -> RGB:
-    return np.repeat(grey[:, :, np.newaxis], 3, axis=2)
+    # Stacking three views writes each pixel's bytes in one pass, twice as fast as repeat.
+    return np.stack((grey, grey, grey), axis=-1)
 
 
 def draw_crosshair(image: RGB, crosshair: Crosshair) -> RGB:

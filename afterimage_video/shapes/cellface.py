@@ -34,6 +34,8 @@ TABLE_SUFFIX = ".cells.json"
 
 @dataclass(frozen=True)
 class CellGlyph:
+    """One glyph of the table: its advance, ink box and the box's cells."""
+
     advance: float
     box: Box | None  # the ink box in font units; None for a glyph without ink (space)
     rows: tuple[str, ...]  # the ink box's cells, top row first: INK or "."

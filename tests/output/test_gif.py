@@ -102,7 +102,7 @@ def test_a_later_trigger_is_stored_as_the_box_that_changed_and_decodes_whole(
     images["trigger-2"] = changed
     frames = frames_of(images)
     plan = gif_plan(timeline_of(("bias", 200), ("trigger-1", 50), ("trigger-2", 70)))
-    assert [frame.box for frame in shown_frames(frames, plan)] == [
+    assert [box for _, box in shown_frames(frames, plan)] == [
         (0, 0, 200, 150),
         (0, 0, 200, 150),
         changed_box(frames["trigger-1"], frames["trigger-2"]),
@@ -134,7 +134,8 @@ def test_two_segments_showing_one_picture_are_one_frame_of_their_summed_delay(
     assert np.array_equal(decoded[1], images["trigger-2"])
     # Past the 16-bit delay field the picture is stored twice, each with its own delay.
     long = timeline_of(("bias", 300), ("trigger-1", 40000), ("trigger-2", 30000))
-    assert [f.centiseconds for f in shown_frames(frames, gif_plan(long))] == [300, 40000, 30000]
+    shown = shown_frames(frames, gif_plan(long))
+    assert [frame.centiseconds for frame, _ in shown] == [300, 40000, 30000]
 
 
 def test_the_whole_box_is_known_from_the_edges_and_none_when_nothing_changed() -> None:
