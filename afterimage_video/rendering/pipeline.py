@@ -7,6 +7,7 @@ Settings arrive as a frozen :class:`RenderSettings`; the result is a frozen
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -67,8 +68,14 @@ class Rendered:
     triggers: tuple[Intensities, ...]
     bias_image: RGB
     trigger_images: tuple[RGB, ...]
-    target_images: tuple[RGB, ...]
     notes: tuple[str, ...] = ()  # for the user: the letters of a word drawn narrow to fit
+
+    @cached_property
+    def target_images(self) -> tuple[RGB, ...]:
+        """Each target as the paper's figures show it: drawn when first asked for (by the
+        stills and sheets), since a video shows only the bias and trigger images."""
+        levels, geometry = self.settings.rules.levels, self.settings.geometry
+        return tuple(target_image(t, levels, geometry) for t in self.targets)
 
     def stills(self) -> dict[str, RGB]:
         """The still images by file name: bias.png, trigger-K.png, target-K.png."""
@@ -117,6 +124,5 @@ def render(settings: RenderSettings) -> Rendered:
         trigger_images=tuple(
             trigger_image(t, geometry, settings.blur, settings.crosshair) for t in encoded.triggers
         ),
-        target_images=tuple(target_image(t, rules.levels, geometry) for t in targets),
         notes=tuple(note for layer in layers for note in layer.notes),
     )
