@@ -5,7 +5,9 @@ Every number is a whole process, start to exit, the least of --repeats runs
 (anything else running on the machine only ever adds time; the medians are
 printed too), the commands taken round-robin so that such load falls on all of
 them alike, and the disk synced before each, so that none pays for the writing
-of the one before:
+of the one before. Each ratio is given of the least times and as the median of
+the rounds' own ratios: the two commands of a round run moments apart, so that
+the second is the better measure where the machine's speed drifts. Measured:
 
 - the 800 x 600 standard sequence (bias 20 s, trigger 5 s, 30 fps, crf 18,
   preset medium) by `afterimage-video render`, by the baseline's render, by
@@ -201,8 +203,6 @@ def run_bench(work: Path, args: argparse.Namespace) -> None:
         for name, command in old.items():
             runs[name].append(timed(command, old_env))
     load_after = os.getloadavg()
-    times = {name: min(values) for name, values in runs.items()}
-    medians = {name: statistics.median(values) for name, values in runs.items()}
     frames = {name: frame_count(out[name]) for name in videos}
     frames |= {name: gif_frames(out[name]) for name in ("gif", "pillow-gif")}
     exported = {name: len(list((work / name).glob("*.json"))) for name in ("export", "export-old")}
@@ -210,19 +210,26 @@ def run_bench(work: Path, args: argparse.Namespace) -> None:
     print(f"\nmachine: {machine()}")
     print(f"baseline: {args.baseline}; load average before {load_before[0]:.1f}, after")
     print(f"{load_after[0]:.1f}; whole-process wall time, least of {args.repeats} runs\n")
-    report(times, medians, frames, exported)
+    report(runs, frames, exported)
     print("\n| peak memory, 4K 10-min render (target < 600 MB) | MB |")
     print("|---|---:|")
     print(f"| largest single process (getrusage) | {largest:.0f} |")
     print(f"| whole process tree, sampled sum | {tree:.0f} |")
 
 
+def paired(runs: dict[str, list[float]], top: str, bottom: str) -> float:
+    """The median of the rounds' own ratios: the two commands of a round ran moments apart,
+    so a machine whose speed drifts (this one's does, by 40% within an hour) slows both."""
+    return statistics.median(a / b for a, b in zip(runs[top], runs[bottom], strict=True))
+
+
 def report(
-    times: dict[str, float],
-    medians: dict[str, float],
+    runs: dict[str, list[float]],
     frames: dict[str, int],
     exported: dict[str, int],
 ) -> None:
+    times = {name: min(values) for name, values in runs.items()}
+    medians = {name: statistics.median(values) for name, values in runs.items()}
     rows = [
         ("MoviePy 2.2.1, 800x600, 25 s", "moviepy", frames["moviepy"]),
         ("ffmpeg concat demuxer over 2 PNGs", "concat", frames["concat"]),
@@ -244,20 +251,22 @@ def report(
     print("|---|---:|---:|")
     for name in ("help", "version", "rules list", "presets list"):
         print(f"| {name} | {times[name]:.3f} | {medians[name]:.3f} |")
-    ratios = [
-        ("MoviePy / render (target >= 10)", times["moviepy"] / times["render"]),
-        ("concat demuxer / render (target >= 6)", times["concat"] / times["render"]),
-        ("baseline / render, 800x600", times["render-old"] / times["render"]),
-        ("4K 25 s render / baseline's (target <= 0.5)", times["4k-25s"] / times["4k-25s-old"]),
-        ("4K 10 min / 4K 25 s", times["4k-10min"] / times["4k-25s"]),
-        ("presets export, seconds (target <= 3)", times["export"]),
-        ("presets export / baseline's", times["export"] / times["export-old"]),
-        ("GIF render / Pillow's two frames (target <= 1.5)", times["gif"] / times["pillow-gif"]),
+    pairs = [
+        ("MoviePy / render (target >= 10)", "moviepy", "render"),
+        ("concat demuxer / render (target >= 6)", "concat", "render"),
+        ("baseline / render, 800x600", "render-old", "render"),
+        ("4K 25 s render / baseline's (target <= 0.5)", "4k-25s", "4k-25s-old"),
+        ("4K 10 min / 4K 25 s", "4k-10min", "4k-25s"),
+        ("presets export / baseline's", "export", "export-old"),
+        ("GIF render / Pillow's two frames (target <= 1.5)", "gif", "pillow-gif"),
     ]
-    print("\n| ratio | measured |")
-    print("|---|---:|")
-    for label, value in ratios:
-        print(f"| {label} | {value:.2f} |")
+    print("\n| ratio | of the least times | median of the rounds' ratios |")
+    print("|---|---:|---:|")
+    for label, top, bottom in pairs:
+        least = times[top] / times[bottom]
+        print(f"| {label} | {least:.2f} | {paired(runs, top, bottom):.2f} |")
+    seconds = f"{times['export']:.2f} | {medians['export']:.2f} (median)"
+    print(f"| presets export, seconds (target <= 3) | {seconds} |")
 
 
 if __name__ == "__main__":
