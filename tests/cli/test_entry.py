@@ -33,6 +33,11 @@ def test_ctrl_c_while_the_program_loads_is_one_line_and_status_130(
     assert (captured.out, captured.err) == ("", "afterimage-video: interrupted\n")
 
 
+def run_python(code: str, env: dict[str, str] | None = None) -> subprocess.CompletedProcess[str]:
+    """`code` run by a fresh interpreter, its output as text."""
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+
+
 def test_the_package_loads_without_numpy_until_a_name_is_used() -> None:
     code = (
         "import sys, afterimage_video.cli.entry\n"
@@ -40,7 +45,7 @@ def test_the_package_loads_without_numpy_until_a_name_is_used() -> None:
         "from afterimage_video import render, BUILTIN_RULE_SETS\n"
         "print('numpy' in sys.modules, callable(render), sorted(BUILTIN_RULE_SETS))\n"
     )
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    result = run_python(code)
     assert result.stdout.splitlines() == [
         "False",
         "True True ['f1', 'f2', 'f3', 'f4', 'f5', 'f6']",
@@ -64,7 +69,7 @@ def test_dir_and_help_list_the_public_names() -> None:
 
 def test_star_import_gives_every_public_name() -> None:
     code = "from afterimage_video import *\nprint(callable(render), Geometry().square)\n"
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    result = run_python(code)
     assert result.stdout == "True 25\n"
 
 
@@ -108,8 +113,7 @@ def test_the_command_leaves_numpys_blas_one_thread_unless_told() -> None:
         "entry.main = lambda: print(os.environ['OPENBLAS_NUM_THREADS']) or 0\n"
         "entry.command()\n"
     )
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    result = run_python(code)
     assert (result.returncode, result.stdout) == (0, "1\n")
-    told = {**os.environ, "OPENBLAS_NUM_THREADS": "2"}
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=told)
+    result = run_python(code, env={**os.environ, "OPENBLAS_NUM_THREADS": "2"})
     assert (result.returncode, result.stdout) == (0, "2\n")
