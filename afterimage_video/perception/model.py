@@ -122,10 +122,10 @@ def adaptation_weight(params: ModelParams, timing: Timing) -> float:
     """w: how much of the bias's adaptation is left to show, built up and then faded."""
     built = 1 - math.exp(-timing.bias_seconds / params.build_seconds)
     tau = params.fade_seconds
-    if timing.end == timing.start:
+    span = timing.end - timing.start
+    if span / tau == 0:  # an instant, or a span too short to tell from one (it underflows)
         left = math.exp(-timing.start / tau)
     else:  # the mean of exp(-s / tau) over the span (expm1: exact for a short span too)
-        span = timing.end - timing.start
         left = math.exp(-timing.start / tau) * -math.expm1(-span / tau) * tau / span
     return built * left
 

@@ -7,7 +7,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from afterimage_video.errors import InputError
@@ -61,9 +61,17 @@ def setups(draw: st.DrawFn) -> tuple[ModelParams, Timing]:
     return model, draw(timings(model))
 
 
+# A span of one denormal step (5e-324 s), whose ratio to the fade time underflows to 0.
+SPAN_TOO_SHORT_TO_DIVIDE = (
+    ModelParams(k=1.0, jitter_degrees=0.0, build_seconds=1.0, fade_seconds=2.0),
+    Timing(bias_seconds=1.0, start=2.2250738585072014e-308, end=2.225073858507202e-308),
+)
+
+
 @pytest.mark.slow
 @settings(max_examples=300, deadline=None)
 @given(setups(), grey, grey)
+@example(SPAN_TOO_SHORT_TO_DIVIDE, 0.0, 1 / 255)
 def test_the_naive_model_holds_for_any_parameters(
     setup: tuple[ModelParams, Timing], b: float, t: float
 ) -> None:
