@@ -235,6 +235,9 @@ def merge_note(image: str, merge: ColourMerge) -> str:
     )
 
 
+Box = tuple[int, int, int, int]  # left, top, right, bottom
+
+
 @dataclass(frozen=True)
 class Paletted:
     """An image as a GIF frame stores it: its colours as 0xRRGGBB, rising (at most 256),
@@ -243,7 +246,7 @@ class Paletted:
     colours: np.ndarray[Any, np.dtype[np.uint32]]
     indices: np.ndarray[Any, np.dtype[np.uint8]]
 
-    def pillow_image(self, box: tuple[int, int, int, int] | None = None) -> Image.Image:
+    def pillow_image(self, box: Box | None = None) -> Image.Image:
         """A palette-mode image of these indices (those in `box`, if given) and colours."""
         from PIL import Image
 
@@ -308,9 +311,6 @@ def palette_frame(image: RGB) -> Paletted:
         )
         raise OutputError(message)
     return frame
-
-
-Box = tuple[int, int, int, int]  # left, top, right, bottom
 
 
 def _whole(frame: Paletted) -> Box:
