@@ -194,6 +194,11 @@ def fit_palette(image: RGB, exact: np.ndarray[Any, np.dtype[np.bool_]]) -> tuple
     """
     if paletted(image) is not None:
         return image, ColourMerge((), 0, 0)
+    return _merged(image, exact)
+
+
+def _merged(image: RGB, exact: np.ndarray[Any, np.dtype[np.bool_]]) -> tuple[RGB, ColourMerge]:
+    """The image with its least-used free colours merged until MAX_COLOURS remain."""
     packed = _packed(image)
     colours, counts = np.unique(packed, return_counts=True)
     mapping = _merge_least_used(colours, counts, _exact_colours(packed, exact))
@@ -216,7 +221,7 @@ def fit_images(
     for name, image in images.items():
         frame = paletted(image)
         if frame is None:
-            fitted, merges[name] = fit_palette(image, exact)
+            fitted, merges[name] = _merged(image, exact)
             frame = paletted(fitted)
         if frame is None:  # cannot happen: fitting leaves at most MAX_COLOURS
             raise OutputError(f"{name}: fitting left more than {MAX_COLOURS} colours")
@@ -282,10 +287,12 @@ def paletted(image: RGB) -> Paletted | None:
     red = np.ascontiguousarray(image[..., 0])
     others = _non_grey(image)
     other_rows = np.flatnonzero(others.any(axis=1))  # few: searched row by row
-    other_pixels = _packed(image[other_rows][others[other_rows]])
-    # Pillow counts a byte's values in one pass, where numpy's bincount widens each first.
+    other_colours = image[other_rows][others[other_rows]]
+    other_pixels = _packed(other_colours)
+    # Pillow counts a byte's values in one pass, where numpy's bincount widens each first;
+    # the other pixels' reds are no greys.
     grey_counts = np.array(Image.fromarray(red).histogram(), dtype=np.int64)
-    np.subtract.at(grey_counts, image[other_rows, :, 0][others[other_rows]], 1)
+    np.subtract.at(grey_counts, other_colours[:, 0], 1)
     greys = np.flatnonzero(grey_counts).astype(np.uint32) * 0x10101  # 0xGGGGGG = G * 0x010101
     colours = np.union1d(greys, other_pixels).astype(np.uint32)
     if len(colours) > MAX_COLOURS:
