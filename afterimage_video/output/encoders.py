@@ -10,9 +10,11 @@ import functools
 import importlib.util
 import os
 import subprocess
+from fractions import Fraction
 from pathlib import Path
 
 from afterimage_video.errors import OutputError
+from afterimage_video.output.framerate import fps_text
 
 
 def ffmpeg_exe() -> str:
@@ -34,6 +36,16 @@ def ffmpeg_exe() -> str:
     import imageio_ffmpeg
 
     return str(imageio_ffmpeg.get_ffmpeg_exe())
+
+
+def quiet_ffmpeg() -> list[str]:
+    """The start of every ffmpeg run here: the binary, no banner, its errors alone."""
+    return [ffmpeg_exe(), "-hide_banner", "-loglevel", "error"]
+
+
+def raw_frames(pix_fmt: str, width: int, height: int, fps: Fraction) -> list[str]:
+    """The options that describe the next input as raw frames of `pix_fmt`, `fps` a second."""
+    return ["-f", "rawvideo", "-pix_fmt", pix_fmt, "-s", f"{width}x{height}", "-r", fps_text(fps)]
 
 
 @functools.cache

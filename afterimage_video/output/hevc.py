@@ -31,7 +31,7 @@ import numpy as np
 
 from afterimage_video.errors import InputError, OutputError
 from afterimage_video.output.colour import ycbcr_planes
-from afterimage_video.output.encoders import ffmpeg_exe, require_encoder
+from afterimage_video.output.encoders import quiet_ffmpeg, raw_frames, require_encoder
 from afterimage_video.output.framerate import fps_text, frame_duration_ticks
 from afterimage_video.output.h264 import (
     BitReader,
@@ -157,8 +157,7 @@ def still_from_stream(stream: bytes) -> HevcStill:
 
 def _encode(frames: bytes, size: tuple[int, int], count: int, fps: Fraction, crf: float) -> bytes:
     width, height = size
-    raw = ["-f", "rawvideo", "-pix_fmt", "yuv420p", "-s", f"{width}x{height}"]
-    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", *raw, "-r", fps_text(fps)]
+    command = [*quiet_ffmpeg(), *raw_frames("yuv420p", width, height, fps)]
     command += ["-i", "pipe:0", "-c:v", "libx265", "-crf", f"{crf:g}", "-preset", "medium"]
     command += ["-x265-params", X265_PARAMS, "-frames:v", str(count), "-f", "hevc", "pipe:1"]
     return run_ffmpeg(command, frames, "coding an image with x265")
@@ -168,7 +167,7 @@ def encode_still(image: RGB, fps: Fraction, crf: float) -> HevcStill:
     height, width = image.shape[:2]
     source = ycbcr_planes(image, 8, "420")
     keyframe = _encode(source, (width, height), 1, fps, crf)
-    decode = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-f", "hevc", "-i", "pipe:0"]
+    decode = [*quiet_ffmpeg(), "-f", "hevc", "-i", "pipe:0"]
     decode += ["-f", "rawvideo", "-pix_fmt", "yuv420p", "pipe:1"]
     reference = run_ffmpeg(decode, keyframe, "decoding the keyframe")
     return still_from_stream(_encode(source + reference, (width, height), 2, fps, crf))
@@ -178,7 +177,7 @@ def check_repeats(stills: Sequence[HevcStill]) -> None:
     """Decode each image's IDR, its P picture and two rewritten copies: one picture each."""
     frames = 4
     data = annex_b(stills[0].parameter_sets) + b"".join(s.chunk(frames) for s in stills)
-    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-f", "hevc", "-i", "pipe:0"]
+    command = [*quiet_ffmpeg(), "-f", "hevc", "-i", "pipe:0"]
     command += ["-fps_mode", "passthrough", "-f", "framecrc", "pipe:1"]
     lines = run_ffmpeg(command, data, "checking the repeated frames").decode().splitlines()
     crcs = [line.rsplit(",", 1)[-1].strip() for line in lines if not line.startswith("#")]
@@ -220,7 +219,7 @@ def mux_command(path: Path, video: HevcVideo) -> list[str]:
     rate = fps_text(fps)
     timescale, _ = frame_duration_ticks(fps)
     timestamps = f"setts=ts=round(N/(({rate})*TB)):duration=round(1/(({rate})*TB))"
-    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-y", "-f", "hevc"]
+    command = [*quiet_ffmpeg(), "-y", "-f", "hevc"]
     command += ["-framerate", rate, "-i", "pipe:0", "-map", "0:v", "-c:v", "copy"]
     command += ["-tag:v", "hvc1", "-bsf:v", timestamps, "-fflags", "+bitexact"]
     command += ["-video_track_timescale", str(timescale), "-use_editlist", "0"]

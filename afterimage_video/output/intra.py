@@ -37,7 +37,7 @@ import numpy as np
 from afterimage_video.errors import InputError, OutputError
 from afterimage_video.output import ebml
 from afterimage_video.output.colour import gbr_planes, setparams_filter, ycbcr_planes
-from afterimage_video.output.encoders import ffmpeg_exe, require_encoder
+from afterimage_video.output.encoders import quiet_ffmpeg, raw_frames, require_encoder
 from afterimage_video.output.framerate import fps_text, frame_duration_ticks
 from afterimage_video.output.piping import run_fed, run_ffmpeg
 from afterimage_video.output.quicktime import set_vendor
@@ -134,8 +134,7 @@ def raw_frame(image: RGB, profile: IntraProfile) -> bytes:
 def encode_still(image: RGB, profile: IntraProfile, fps: Fraction) -> ebml.CodedStill:
     """One image as one coded frame, with the track description the encoder gave it."""
     height, width = image.shape[:2]
-    raw = ["-f", "rawvideo", "-pix_fmt", profile.pix_fmt, "-s", f"{width}x{height}"]
-    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", *raw, "-r", fps_text(fps)]
+    command = [*quiet_ffmpeg(), *raw_frames(profile.pix_fmt, width, height, fps)]
     command += ["-i", "pipe:0", "-vf", setparams_filter(rgb=profile.layout is None)]
     command += ["-c:v", profile.encoder, "-pix_fmt", profile.pix_fmt, *profile.codec_options]
     command += ["-threads", "1", "-frames:v", "1", "-fflags", "+bitexact", "-f", "matroska"]
@@ -181,7 +180,7 @@ def mux_command(path: Path, video: IntraVideo) -> list[str]:
     timescale, _ = frame_duration_ticks(fps)
     # Frame N at N/fps exactly, in the pipe's 1-us time base; every frame as long.
     timestamps = f"setts=ts=round(N/(({rate})*TB)):duration=round(1/(({rate})*TB))"
-    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-y"]
+    command = [*quiet_ffmpeg(), "-y"]
     command += ["-f", "matroska", "-i", "pipe:0", "-map", "0:v", "-c:v", "copy"]
     command += ["-bsf:v", timestamps, "-fflags", "+bitexact"]
     if video.profile.container == "mov":

@@ -37,7 +37,7 @@ from typing import IO, Any
 import numpy as np
 
 from afterimage_video.errors import InputError, OutputError
-from afterimage_video.output.encoders import ffmpeg_exe
+from afterimage_video.output.encoders import quiet_ffmpeg, raw_frames
 from afterimage_video.output.framerate import fps_text, frame_duration_ticks
 from afterimage_video.output.h264 import StillStream, annex_b, same_parameter_sets, still_stream
 from afterimage_video.output.mp4_options import LOWEST_BROWSER_CRF, Mp4Options
@@ -118,18 +118,6 @@ def encoder_arguments(options: Mp4Options, crop: tuple[int, int] = (0, 0)) -> li
     ]
 
 
-def _raw_format(pix_fmt: str, width: int, height: int, fps: Fraction) -> list[str]:
-    """The options that describe an input of raw frames."""
-    raw = ["-f", "rawvideo", "-pix_fmt", pix_fmt, "-s", f"{width}x{height}"]
-    return [*raw, "-r", fps_text(fps)]
-
-
-def _raw_input(pix_fmt: str, width: int, height: int, fps: Fraction) -> list[str]:
-    """An ffmpeg command line up to its input: raw frames on stdin."""
-    raw = _raw_format(pix_fmt, width, height, fps)
-    return [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", *raw, "-i", "-"]
-
-
 def encode_frames(
     frames: bytes,
     pix_fmt: str,
@@ -140,7 +128,8 @@ def encode_frames(
     crop: tuple[int, int] = (0, 0),
 ) -> bytes:
     """`count` raw frames through x264, as an Annex B stream."""
-    command = [*_raw_input(pix_fmt, size[0], size[1], fps), *encoder_arguments(options, crop)]
+    command = [*quiet_ffmpeg(), *raw_frames(pix_fmt, *size, fps), "-i", "-"]
+    command += encoder_arguments(options, crop)
     command += ["-frames:v", str(count), "-f", "h264", "pipe:1"]
     return run_ffmpeg(command, frames, "encoding")
 
@@ -251,12 +240,12 @@ class KeyframeRun:
 
     def command(self, inputs: Sequence[str], folder: Path) -> list[str]:
         """The run over `inputs`, its streams and pictures written into `folder`."""
-        command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error"]
+        command = quiet_ffmpeg()
         # One thread for each decoder and the filter graph: each decodes one picture, and
         # starting threads for it took longer than the decoding (a fifth of the run).
         command += ["-filter_complex_threads", "1"] if self.decode else []
         for source in inputs:
-            command += [*_raw_format(self.pix_fmt, *self.size, self.fps), "-i", source]
+            command += [*raw_frames(self.pix_fmt, *self.size, self.fps), "-i", source]
         coding = [*encoder_arguments(self.options, self.crop), "-frames:v", "1", "-f", "h264"]
         for index in range(len(inputs)):
             command += ["-map", f"{index}:v", *coding, "-y", str(folder / f"{index}.h264")]
@@ -341,7 +330,7 @@ FRAMECRC_OUTPUT = ("-fps_mode", "passthrough", "-f", "framecrc")
 def check_repeats(streams: Sequence[StillStream]) -> None:
     """Decode :func:`repeat_check_stream` on its own and check it (see mux_mp4, which does
     this in the run that muxes)."""
-    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-xerror", *STRICT_DECODING]
+    command = [*quiet_ffmpeg(), "-xerror", *STRICT_DECODING]
     command += ["-f", "h264", "-i", "pipe:0", *FRAMECRC_OUTPUT, "pipe:1"]
     data = repeat_check_stream(streams)
     framecrc = run_ffmpeg(command, data, "checking the repeated frames").decode()
@@ -434,7 +423,7 @@ def mux_command(
     timescale, _ = frame_duration_ticks(fps)
     rate = fps_text(fps)
     timestamps = f"setts=ts=round(N/(({rate})*TB)):duration=round(1/(({rate})*TB))"
-    command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-y"]
+    command = [*quiet_ffmpeg(), "-y"]
     if check is not None:
         command.append("-xerror")
     command += ["-f", "h264", "-framerate", rate, "-i", "pipe:0"]

@@ -13,8 +13,7 @@ from pathlib import Path
 from typing import IO
 
 from afterimage_video.errors import InputError
-from afterimage_video.output.encoders import ffmpeg_exe
-from afterimage_video.output.framerate import fps_text
+from afterimage_video.output.encoders import quiet_ffmpeg, raw_frames
 from afterimage_video.output.mp4 import encoder_arguments
 from afterimage_video.output.mp4_options import Mp4Options
 from afterimage_video.output.piping import run_fed
@@ -70,9 +69,8 @@ def preview_video_writer(
 
     def write(path: Path) -> None:
         width, height = size
-        raw = ["-f", "rawvideo", "-pix_fmt", "yuv420p", "-s", f"{width}x{height}"]
-        command = [ffmpeg_exe(), "-hide_banner", "-loglevel", "error", "-y", *raw]
-        command += ["-r", fps_text(fps), "-i", "-", *encoder_arguments(Mp4Options())]
+        command = [*quiet_ffmpeg(), "-y", *raw_frames("yuv420p", width, height, fps)]
+        command += ["-i", "-", *encoder_arguments(Mp4Options())]
         command += ["-movflags", "+faststart", "-f", "mp4", str(path)]
 
         def feed(stdin: IO[bytes]) -> None:
