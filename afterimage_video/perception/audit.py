@@ -33,12 +33,7 @@ from afterimage_video.arrays import Grey, Intensities
 from afterimage_video.grid import Geometry
 from afterimage_video.perception.model import ModelParams, low_pass
 from afterimage_video.perception.ocr import read_texts, same_word, tesseract_path
-from afterimage_video.perception.previews import (
-    Fading,
-    Seconds,
-    rule_set_params,
-    shown_images,
-)
+from afterimage_video.perception.previews import Percepts, Seconds, percepts
 from afterimage_video.rendering.images import cells_to_pixels
 from afterimage_video.rendering.pipeline import Rendered
 from afterimage_video.rendering.viewing import Viewing
@@ -101,10 +96,18 @@ def shape_score(target: Intensities, image: Intensities, square: int) -> float:
     Computed at 5 samples a square (block means), which the low-pass leaves unchanged to
     well within the score's precision, at a 25th of the cost.
     """
+    return correlation(sampled(target, square), sampled(image, square))
+
+
+def sampled(image: Intensities, square: int) -> Intensities:
+    """The image as shape_score compares it: block means, low-passed over half a square (a
+    target's once for its three images)."""
     block = max(square // 5, 1)
-    sigma = square / 2 / block
-    a = low_pass(block_means(target, block), sigma)
-    b = low_pass(block_means(image, block), sigma)
+    return low_pass(block_means(image, block), square / 2 / block)
+
+
+def correlation(a: Intensities, b: Intensities) -> float:
+    """|correlation| of two sampled images; 0 where one is even."""
     a = a - a.mean()
     b = b - b.mean()
     norm = float(np.sqrt((a * a).sum() * (b * b).sum()))
@@ -152,22 +155,20 @@ def audit_rendered(
     params: ModelParams | None = None,
     viewing: Viewing | None = None,
     ocr: bool = True,
+    at_hand: Percepts | None = None,
 ) -> Audit:
-    """Every target's bias, trigger and predicted afterimage (at its trigger's onset)."""
+    """Every target's bias, trigger and predicted afterimage (at its trigger's onset); `at_hand`,
+    the render's percepts at this timing if they were computed already (previews.percepts)."""
     square = rendered.settings.geometry.square
-    shown = shown_images(rendered)
-    model = rule_set_params(rendered.settings.rules, params)
+    eye = at_hand or percepts(rendered, seconds, params, viewing)
     images = [
-        {
-            "bias": shown.bias,
-            "trigger": shown.triggers[index],
-            "afterimage": Fading(shown, index, model, seconds, viewing).at(0.0),
-        }
-        for index in range(len(shown.triggers))
+        {"bias": eye.shown.bias, "trigger": trigger, "afterimage": afterimage}
+        for trigger, afterimage in zip(eye.shown.triggers, eye.onsets, strict=True)
     ]
     geometry = rendered.settings.geometry
     patterns = [
-        cells_to_pixels(t.astype(np.uint8), geometry).astype(np.float64) for t in rendered.targets
+        sampled(cells_to_pixels(t.astype(np.uint8), geometry).astype(np.float64), square)
+        for t in rendered.targets
     ]
     tesseract = tesseract_path() if ocr else None
     words = [
@@ -178,7 +179,7 @@ def audit_rendered(
     for index, spec in enumerate(rendered.settings.targets):
         per_image = {}
         for name in IMAGES:
-            score = shape_score(patterns[index], images[index][name], square)
+            score = correlation(patterns[index], sampled(images[index][name], square))
             read = reads.get((index, name))
             word = words[index]
             seen = score >= RECOGNISABLE_SCORE or (
