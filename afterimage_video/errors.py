@@ -80,11 +80,16 @@ class InternalError(Exception):
     def report(self, program: str = PROG) -> str:
         """What the user is shown: the traceback, the error, the command, and a request for
         a report, since nothing in the input would change it."""
-        import shlex
         import traceback
 
-        lines = ["".join(traceback.format_exception(self)).rstrip("\n")]
-        lines.append(f"{program}: internal error: {self}")
+        where = "".join(traceback.format_exception(self)).rstrip("\n")
+        return f"{where}\n{self.told(program)}"
+
+    def told(self, program: str = PROG) -> str:
+        """The report without its traceback: the lines a page shows (the studio's)."""
+        import shlex
+
+        lines = [f"{program}: internal error: {self}"]
         if self.command is not None:
             lines.append(f"{program}: the command was: {shlex.join(self.command)}")
         lines.append(

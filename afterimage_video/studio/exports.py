@@ -10,6 +10,7 @@ showed: the same stills to the byte, the same video frame for frame.
 from __future__ import annotations
 
 import itertools
+import sys
 import threading
 import time
 from collections.abc import Callable, Mapping
@@ -18,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from afterimage_video.api.sequence import Sequence
-from afterimage_video.errors import AfterimageError
+from afterimage_video.errors import AfterimageError, InternalError
 from afterimage_video.studio.workspace import Workspace, safe_stem
 
 # Each export the page offers and the suffix of the file it writes.
@@ -104,6 +105,9 @@ class Exports:
                 job.state, job.stage = "done", "written"
             except AfterimageError as problem:
                 job.state, job.error = "error", error(problem)
+            except InternalError as fault:  # ffmpeg's or ours: the report, as render gives it
+                job.state, job.error = "error", fault.told()
+                sys.stderr.write(fault.report() + "\n")
             except Exception as bug:  # the server goes on; the page shows what failed
                 job.state, job.error = "error", f"export failed: {type(bug).__name__}: {bug}"
                 raise

@@ -272,3 +272,42 @@ def test_a_preset_opens_with_every_setting_and_ctrl_c_ends_it_in_one_line(tmp_pa
     assert symbol.startswith("files/symbol-") and symbol.endswith(".svg")
     drawing = shipped.parent / "shapes" / "symbol.svg"
     assert (studio.out / symbol).read_bytes() == drawing.read_bytes()
+
+
+def test_an_export_that_ffmpeg_crashes_on_is_told_as_a_fault_with_its_command(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """As render tells it: the page gets the error, the command and the request for a
+    report; the studio's terminal the traceback besides; the studio goes on."""
+    from afterimage_video.output.ffmpeg.encoders import ffmpeg_exe
+
+    crashing = tmp_path / "ffmpeg"  # the real ffmpeg, crashing when asked to code a picture
+    crashing.write_text(
+        "#!/bin/sh\n"
+        'case " $* " in *" -frames:v "*) cat > /dev/null; kill -SEGV $$;; esac\n'
+        f'exec "{ffmpeg_exe()}" "$@"\n'
+    )
+    crashing.chmod(0o755)
+    monkeypatch.setenv("IMAGEIO_FFMPEG_EXE", str(crashing))
+    studio = start_studio(tmp_path / "out", "--port", "0")
+    settings = {**HELLO, "size": "320x240", "square": 16}
+    body = json.dumps({"settings": settings, "format": "mp4"}).encode()
+    job = json.loads(studio.request("POST", "/api/export", body, studio.own_headers())[1])["job"]
+    for _ in range(600):
+        if job["state"] != "running":
+            break
+        time.sleep(0.1)
+        answer = studio.request("GET", f"/api/jobs/{job['id']}", headers=studio.own_headers())
+        job = json.loads(answer[1])
+    error, command, request = job["error"].splitlines()
+    assert job["state"] == "error"
+    assert error.startswith("afterimage-video: internal error: ")
+    assert "ffmpeg crashed (SIGSEGV" in error
+    assert command.startswith("afterimage-video: the command was: ") and " -c:v libx264" in command
+    assert request.endswith("please report it with the lines above")
+    assert studio.request("POST", "/api/render", render_body(HELLO), studio.own_headers())[0] == 200
+    status, printed = stop_studio(studio)
+    assert status == 0
+    assert printed.startswith("Traceback (most recent call last):")
+    assert job["error"] in printed
+    assert list((tmp_path / "out").glob("*.mp4")) == []  # nothing half-written
