@@ -290,23 +290,27 @@ def test_an_export_that_ffmpeg_crashes_on_is_told_as_a_fault_with_its_command(
     crashing.chmod(0o755)
     monkeypatch.setenv("IMAGEIO_FFMPEG_EXE", str(crashing))
     studio = start_studio(tmp_path / "out", "--port", "0")
-    settings = {**HELLO, "size": "320x240", "square": 16}
-    body = json.dumps({"settings": settings, "format": "mp4"}).encode()
-    job = json.loads(studio.request("POST", "/api/export", body, studio.own_headers())[1])["job"]
-    for _ in range(600):
-        if job["state"] != "running":
-            break
-        time.sleep(0.1)
-        answer = studio.request("GET", f"/api/jobs/{job['id']}", headers=studio.own_headers())
-        job = json.loads(answer[1])
-    error, command, request = job["error"].splitlines()
+    try:
+        settings = {**HELLO, "size": "320x240", "square": 16}
+        body = json.dumps({"settings": settings, "format": "mp4"}).encode()
+        answer = studio.request("POST", "/api/export", body, studio.own_headers())
+        job = json.loads(answer[1])["job"]
+        for _ in range(600):
+            if job["state"] != "running":
+                break
+            time.sleep(0.1)
+            answer = studio.request("GET", f"/api/jobs/{job['id']}", headers=studio.own_headers())
+            job = json.loads(answer[1])
+        rendered = studio.request("POST", "/api/render", render_body(HELLO), studio.own_headers())
+    finally:
+        status, printed = stop_studio(studio)
     assert job["state"] == "error"
+    error, command, request = job["error"].splitlines()
     assert error.startswith("afterimage-video: internal error: ")
     assert "ffmpeg crashed (SIGSEGV" in error
     assert command.startswith("afterimage-video: the command was: ") and " -c:v libx264" in command
     assert request.endswith("please report it with the lines above")
-    assert studio.request("POST", "/api/render", render_body(HELLO), studio.own_headers())[0] == 200
-    status, printed = stop_studio(studio)
+    assert rendered[0] == 200  # the studio goes on
     assert status == 0
     assert printed.startswith("Traceback (most recent call last):")
     assert job["error"] in printed
