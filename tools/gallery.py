@@ -1,7 +1,8 @@
 """Draw the pictures of the README and docs/ with the tool itself: for each rule set f1..f6
 its diagram (PNG and SVG) and a contact sheet of a render, the multi-trigger sheet of
 Figure 11, sheets of a word drawn with narrow letters, a symbol on a pattern, an SVG logo
-and a three-tone drawing, and the colour sheets.
+and a three-tone drawing, the colour sheets; and the studio's own screenshot
+(tools/studio_screenshot.py).
 
     python tools/gallery.py [--out docs/gallery] [--font FILE --letter-height N]
 
@@ -25,10 +26,18 @@ WORD = "hello"
 MULTI = ("hello", "world")
 # The options after which a command names a file it writes.
 OUTPUTS = ("-o", "--sheet")
+# Not a command of the program: the studio, started as a user starts it, photographs itself.
+STUDIO_SCREENSHOT = "studio-screenshot"
 
 
 def run(*argv: str) -> None:
     print("afterimage-video", " ".join(argv))
+    if argv[0] == STUDIO_SCREENSHOT:
+        sys.path.insert(0, str(Path(__file__).parent))
+        from studio_screenshot import screenshot
+
+        screenshot(Path(argv[-1]))
+        return
     try:
         status = afterimage_video(list(argv))
     except SystemExit as exit_:
@@ -78,6 +87,7 @@ def commands(out: Path, crop: str, text_options: Sequence[str]) -> list[list[str
         ["render", "--text", WORD, "--rules", "f3,f6,f6", "--text-colour", "#808000",
          "--background-colour", "#800000", *seed, *text_options,
          "--sheet", str(out / "colour-f3-f6-f6-sheet.png"), "--sheet-crop", crop],
+        [STUDIO_SCREENSHOT, "-o", str(out / "studio.png")],
     ]  # fmt: skip
 
 

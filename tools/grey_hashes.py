@@ -22,8 +22,8 @@ from pathlib import Path
 
 from PIL import Image
 
-from afterimage_video.output.manifest import sequence_manifest, to_json
-from afterimage_video.output.timeline import plan
+from afterimage_video.output.timing.timeline import plan
+from afterimage_video.output.writers.manifest import sequence_manifest, to_json
 from afterimage_video.rendering.pipeline import render
 from afterimage_video.sequences.catalogue import packaged_presets_dir, preset_files
 from afterimage_video.sequences.options import render_settings, video_request

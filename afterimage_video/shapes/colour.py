@@ -224,8 +224,8 @@ def _text_layer(spec: TextTarget, geometry: Geometry, context: ColourContext) ->
 
 def _svg_layer(spec: SvgTarget, geometry: Geometry, context: ColourContext) -> ColourLayer:
     from afterimage_video.shapes.fit import no_cell_hint, place_drawing
-    from afterimage_video.shapes.paint import paint_cells
-    from afterimage_video.shapes.raster import union_bounds
+    from afterimage_video.shapes.raster.paint import paint_cells
+    from afterimage_video.shapes.raster.raster import union_bounds
     from afterimage_video.shapes.svg.drawing import read_svg
 
     _refuse_levels(spec, ("level", "background"))
@@ -261,7 +261,7 @@ def _svg_layer(spec: SvgTarget, geometry: Geometry, context: ColourContext) -> C
 
 
 def _image_layer(spec: ImageTarget, geometry: Geometry, context: ColourContext) -> ColourLayer:
-    from afterimage_video.shapes.bitmap import picture_cells, read_picture
+    from afterimage_video.shapes.bitmap.bitmap import picture_cells, read_picture
 
     _refuse_levels(spec, ("background", "thresholds"))
     picture = read_picture(spec.path)

@@ -317,7 +317,11 @@
     const column = side === "bias" ? 0 : 1;
     const other = pairs[parameter.other][column];
     const tuned = pairs[parameter.tuned][column];
-    const colours = { ...data.crosshair, channel: parameter.channel, others: data.channels?.others };
+    const colours = {
+      ...data.crosshair,
+      channel: parameter.channel,
+      others: data.channels?.others,
+    };
     const pixels = C.composeImage(counts, codes, area, other, tuned, colours);
     return new ImageData(pixels, width, height);
   }
@@ -462,7 +466,8 @@
       $("tune-trial").textContent = String(history.length + 1);
     }
     api.trial = null;
-    const [b0, t0] = C.pairsAt(data.rules.form, C.ownValues(current, index, data.channels))[parameter.other];
+    const own = C.ownValues(current, index, data.channels);
+    const [b0, t0] = C.pairsAt(data.rules.form, own)[parameter.other];
     return {
       name: parameter.name,
       value: C.estimate(spec, history),
@@ -501,7 +506,10 @@
           pairs: C.pairsAt(data.rules.form, C.ownValues(values, 0, data.channels)),
         }
       : null;
-    const channels = complete && data.channels ? C.channelRuleSets(data.rules, values, data.channels, name) : null;
+    const channels =
+      complete && data.channels
+        ? C.channelRuleSets(data.rules, values, data.channels, name)
+        : null;
     return {
       display,
       rules,
@@ -544,7 +552,9 @@
     };
     $("download-rules").onclick = () => {
       const found = fill();
-      for (const r of found.channel_rules ?? [found.rules]) engine.download(`${r.name}.toml`, C.ruleSetToml(r), "text/plain");
+      for (const r of found.channel_rules ?? [found.rules]) {
+        engine.download(`${r.name}.toml`, C.ruleSetToml(r), "text/plain");
+      }
     };
     $("download-results").onclick = () => {
       const found = fill();

@@ -21,7 +21,8 @@
  *             notes: string }} Display
  * @typedef {readonly [number, number, number]} RGB
  * @typedef {{ dpi: number, distance_cm: number }} Viewing  device pixels an inch, distance
- * @typedef {{ edge: RGB, hairline: RGB, channel?: number | undefined, others?: number | undefined }} Colours
+ * @typedef {{ edge: RGB, hairline: RGB, channel?: number | undefined,
+ *             others?: number | undefined }} Colours
  *     of the crosshair; with `channel` (0 red, 1 green, 2 blue), the trial's greys are that
  *     primary's alone, the other two held at the grey `others` (calibrate --channels)
  * @typedef {{ names: string[], others: number }} Channels  the primaries tuned in turn

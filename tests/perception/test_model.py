@@ -13,13 +13,16 @@ from hypothesis import strategies as st
 from afterimage_video.errors import InputError
 from afterimage_video.grid import Geometry
 from afterimage_video.perception.model import (
+    COMPILED_FROM_PIXELS,
     JITTER_RANGE,
     K_RANGE,
     SECONDS_RANGE,
     ModelParams,
     Timing,
     adaptation_weight,
+    compiled_low_pass,
     gaussian_kernel,
+    loop_pass,
     low_pass,
     onset,
     pair_percept,
@@ -170,6 +173,18 @@ def test_the_low_pass_keeps_the_mean_and_a_uniform_image() -> None:
     assert low_pass(spot, 3.0).sum() == pytest.approx(1.0)
 
 
+def test_the_compiled_low_pass_of_large_images_is_the_same_blur() -> None:
+    image = np.random.default_rng(5).random((300, 400))
+    kernel = gaussian_kernel(4.04)
+    by_loop = low_pass(image, 4.04)  # 120 000 pixels: the loop
+    assert image.size < COMPILED_FROM_PIXELS
+    assert np.abs(compiled_low_pass(image, kernel) - by_loop).max() < 1e-12
+    uniform = np.full((1300, 1200), 0.3)  # over the threshold: the compiled blur
+    assert uniform.size >= COMPILED_FROM_PIXELS
+    blurred = low_pass(uniform, 4.04)
+    assert np.ptp(blurred) == 0 and blurred[0, 0] == pytest.approx(0.3, abs=1e-15)
+
+
 @pytest.mark.parametrize(
     "field, value",
     [
@@ -196,3 +211,17 @@ def test_timings_must_run_forward() -> None:
 def test_images_of_two_sizes_are_refused() -> None:
     with pytest.raises(InputError, match="one size"):
         percept(np.zeros((2, 3)), np.zeros((3, 2)), ModelParams(), Timing())
+
+
+@pytest.mark.parametrize("rows, columns", [(300, 400), (1300, 1200)])  # the loop; compiled
+def test_the_low_pass_of_an_image_of_cells_blurs_each_run_of_columns_once(
+    rows: int, columns: int
+) -> None:
+    cells = np.random.default_rng(6).random((rows // 25 + 1, columns // 25 + 1))
+    image = np.repeat(np.repeat(cells, 25, axis=0), 25, axis=1)[:rows, :columns]
+    kernel = gaussian_kernel(4.04)
+    if image.size >= COMPILED_FROM_PIXELS:
+        every_column = compiled_low_pass(image, kernel)
+    else:
+        every_column = loop_pass(loop_pass(image, kernel, 0), kernel, 1)
+    assert np.array_equal(low_pass(image, 4.04), every_column)  # the same numbers

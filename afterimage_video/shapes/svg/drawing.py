@@ -48,7 +48,7 @@ from fontTools.misc.transform import Transform
 
 from afterimage_video.errors import ShapeError
 from afterimage_video.shapes.lightness import rgb_lightness
-from afterimage_video.shapes.raster import (
+from afterimage_video.shapes.raster.raster import (
     MAX_OUTLINE_POINTS,
     Outline,
     PenOp,
