@@ -5,11 +5,16 @@ renders existed (run with the package of that commit first on the path); the
 test tests/rendering/test_grey_unchanged.py renders the presets again and holds
 every grey still and manifest to it, byte for byte.
 
-    cd /tmp && PYTHONPATH=/path/to/main /path/to/.venv/bin/python tools/grey_hashes.py \
-        /path/to/main/presets > tests/golden/grey-presets.json
+    mkdir /tmp/main-tree && git -C /work/main archive main | tar -x -C /tmp/main-tree
+    ln -s ../fonts /tmp/main-tree/afterimage_video/fonts
+    ln -s ../presets /tmp/main-tree/afterimage_video/shipped_presets
+    cd /tmp && PYTHONPATH=/tmp/main-tree $TREE/.venv/bin/python $TREE/tools/grey_hashes.py \
+        /tmp/main-tree/presets > grey-presets-main.json
 
-(from outside the work tree, so that the package first on the path is main's; the folder
-of presets given is main's too, default the packaged ones).
+($TREE is this work tree; run from outside it, so that the package first on the path is
+main's; the two links stand for pyproject.toml's package-dir, which maps fonts/ and presets/
+into the package of an install; the folder of presets given is main's too, default the
+packaged ones).
 """
 
 from __future__ import annotations
