@@ -42,6 +42,7 @@ from afterimage_video.sequences.presets import Preset, preset_from_document
 
 if TYPE_CHECKING:
     from afterimage_video.perception.audit import Audit
+    from afterimage_video.perception.colour import ColourAudit
     from afterimage_video.perception.previews import Percepts, Seconds
 
 # What names a sequence made in Python in messages, as a preset's file name would.
@@ -122,12 +123,25 @@ class Sequence:
 
     @property
     def targets(self) -> tuple[RGB, ...]:
-        """Each target as the paper's figures show it: rank r of |A| as grey (r-1)/(|A|-1)."""
+        """Each target as the paper's figures show it: rank r of |A| as grey (r-1)/(|A|-1);
+        in colour, each channel's rank so in its own primary (the reachable colours)."""
         return self.rendered.target_images
+
+    @property
+    def colour(self) -> bool:
+        """Whether the sequence is in colour (channels, text_colour, background_colour, or
+        one rule set a channel: docs/colour.md)."""
+        return self.render_settings.colour is not None
 
     @cached_property
     def percepts(self) -> Percepts:
+        """The grey model's percepts, which previews and the audit share (a grey sequence's;
+        in colour, previews and audit() compute theirs channel by channel)."""
         from afterimage_video.perception.previews import percepts
+
+        if self.colour:
+            message = "percepts: the grey model's; in colour, use previews and audit()"
+            raise InputError(message)
 
         seconds, viewing = self.seconds, self.options.viewing
 
@@ -142,7 +156,15 @@ class Sequence:
     @property
     def previews(self) -> tuple[RGB, ...]:
         """The predicted afterimage at each trigger's onset (render --preview)."""
+        if self.colour:
+            return self._colour_previews
         return self.percepts.previews
+
+    @cached_property
+    def _colour_previews(self) -> tuple[RGB, ...]:
+        from afterimage_video.perception.colour import colour_previews
+
+        return colour_previews(self.rendered, self.seconds, viewing=self.options.viewing)
 
     @property
     def seconds(self) -> Seconds:
@@ -154,11 +176,16 @@ class Sequence:
         """The frames of the video at its frame rate (one play)."""
         return sequence_timeline(self.options, len(self.triggers)).frame_count
 
-    def audit(self, ocr: bool = True) -> Audit:
+    def audit(self, ocr: bool = True) -> Audit | ColourAudit:
         """Is each target seen only in the afterimage? (the `audit` command; ocr=False: the
-        scores alone, without tesseract)."""
+        scores alone, without tesseract). In colour a ColourAudit: every channel, luminance
+        and the two opponent chroma signals."""
         from afterimage_video.perception.audit import audit_rendered
 
+        if self.colour:
+            from afterimage_video.perception.colour import audit_colour
+
+            return audit_colour(self.rendered, self.seconds, viewing=self.options.viewing, ocr=ocr)
         return audit_rendered(
             self.rendered,
             self.seconds,

@@ -113,3 +113,37 @@ def test_a_packaged_preset_loads_as_render_reads_it(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     for still in (tmp_path / "cli").iterdir():
         assert (tmp_path / "api" / still.name).read_bytes() == still.read_bytes()
+
+
+def test_a_colour_sequence_is_the_colour_presets_and_is_predicted_channel_by_channel() -> None:
+    from afterimage_video.perception.colour import ColourAudit, colour_previews
+
+    preset = av.load_sequence("colour-red-word-seen-in-cyan")
+    seq = av.sequence(
+        text="hello", rules="f6", seed=26, channels="rgb", text_colour="cyan"
+    ).replace(background_colour="white")
+    assert seq.colour and not av.sequence(text="hello").colour
+    assert np.array_equal(seq.bias, preset.bias)
+    assert not np.array_equal(seq.bias[..., 0], seq.bias[..., 1])  # the channels' own choices
+    rendered = render(seq.render_settings)
+    assert np.array_equal(seq.previews[0], colour_previews(rendered, seq.seconds)[0])
+    # The word is in the red channel alone: the afterimage's red is darker inside it.
+    inside = seq.targets[0][..., 0] < 128
+    red, green = (seq.previews[0][..., c].astype(float) for c in (0, 1))
+    assert red[inside].mean() < red[~inside].mean() - 20
+    assert abs(green[inside].mean() - green[~inside].mean()) < 5
+    audit = seq.audit(ocr=False)
+    assert isinstance(audit, ColourAudit) and audit.exclusive
+    assert tomllib.loads(seq.preset_text()) | {"title": ""} == {
+        "title": "",
+        "targets": [{"text": "hello"}],
+        "rules": "f6",
+        "channels": "rgb",
+        "text_colour": "cyan",
+        "background_colour": "white",
+        "seed": 26,
+    }
+    with pytest.raises(av.InputError, match="percepts: the grey model's"):
+        _ = seq.percepts
+    with pytest.raises(av.InputError, match="'purple-ish' is not a CSS colour"):
+        _ = av.sequence(text="hello", text_colour="purple-ish").bias
