@@ -209,6 +209,14 @@ class ColourImageVerdict:
     def seen_in(self) -> tuple[str, ...]:
         return tuple(name for name, view in self.views.items() if view.recognisable)
 
+    @property
+    def strongest(self) -> str:
+        """The view that shows the target most: one it is recognisable in first, then the
+        highest score (what a one-line summary, the studio's, gives for the image)."""
+        return max(
+            self.views, key=lambda name: (self.views[name].recognisable, self.views[name].score)
+        )
+
 
 @dataclass(frozen=True)
 class ColourTargetVerdict:
@@ -358,6 +366,16 @@ def colour_audit_document(audit: ColourAudit) -> dict[str, Any]:
             "recognisable": found.recognisable,
         }
 
+    def image_document(found: ColourImageVerdict) -> dict[str, Any]:
+        # The strongest view's score and reading under the grey audit's keys, then every view.
+        strongest = found.strongest
+        return {
+            **view(found.views[strongest]),
+            "recognisable": found.recognisable,
+            "view": strongest,
+            "views": {name: view(seen) for name, seen in found.views.items()},
+        }
+
     return {
         "exclusive": audit.exclusive,
         "views": list(audit.view_names),
@@ -366,15 +384,7 @@ def colour_audit_document(audit: ColourAudit) -> dict[str, Any]:
                 "target": verdict.target,
                 "exclusive": verdict.exclusive,
                 "leaking": list(verdict.leaking),
-                **{
-                    image: {
-                        "recognisable": verdict.images[image].recognisable,
-                        "views": {
-                            name: view(found) for name, found in verdict.images[image].views.items()
-                        },
-                    }
-                    for image in IMAGES
-                },
+                **{image: image_document(verdict.images[image]) for image in IMAGES},
             }
             for verdict in audit.targets
         ],

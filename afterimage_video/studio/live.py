@@ -22,7 +22,7 @@ from collections.abc import Collection, Mapping
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from PIL import Image
 
@@ -31,6 +31,10 @@ from afterimage_video.api.outputs import RGB
 from afterimage_video.api.sequence import Sequence
 from afterimage_video.errors import AfterimageError, InputError
 from afterimage_video.studio.workspace import FILES, Workspace
+
+if TYPE_CHECKING:
+    from afterimage_video.perception.audit import Audit
+    from afterimage_video.perception.colour import ColourAudit
 
 CALLED = "studio"
 # A file name the studio made: files/STEM-HASH.SUFFIX, a font's #N after it.
@@ -126,6 +130,15 @@ def problem_of(error: AfterimageError, settings: Mapping[str, Any], path: Path) 
     return Problem(message, "general")
 
 
+def audit_json(audit: Audit | ColourAudit) -> dict[str, Any]:
+    """`audit --json`'s document, grey or colour (a colour image's score and reading are its
+    strongest view's, named by "view")."""
+    from afterimage_video.perception.predicted import audit_outputs
+
+    document: dict[str, Any] = audit_outputs(audit, "")["document"]
+    return document
+
+
 def digest_of(url: str) -> str:
     return url.removeprefix("/img/").removesuffix(".png")
 
@@ -189,8 +202,9 @@ class Live:
             name: self.pool.submit(self.image_url, image, (key, name))
             for name, image in named.items()
         }
-        # A target's image does not depend on the seed: a new seed leaves it as it was.
-        drawn = (key.targets, key.rules, key.geometry)
+        # A target's image does not depend on the seed: a new seed leaves it as it was. In
+        # colour it is drawn in the target colours, each channel's level its rule set's.
+        drawn = (key.targets, key.rules, key.geometry, key.colour, key.target_colours)
         for k, image in enumerate(seq.targets, 1):
             urls[f"target-{k}"] = self.pool.submit(self.image_url, image, (drawn, f"target-{k}"))
         seen = (key, seq.seconds, seq.options.viewing)  # what the percepts depend on
@@ -212,14 +226,12 @@ class Live:
     def update(self, settings: Mapping[str, Any], have: Collection[str] = ()) -> dict[str, Any]:
         """The page's next view: images (those it does not `have` inline too), audit (scores;
         OCR follows) and notes, or the problem."""
-        from afterimage_video.perception.audit import audit_document
-
         self.latest = _fingerprint(settings)
         started, cpu = time.perf_counter(), time.process_time()
         try:
             seq = self.sequence(settings)
             coming = self.images(seq)
-            audit = audit_document(seq.audit(ocr=False)) | {"ocr": "reading (tesseract)..."}
+            audit = audit_json(seq.audit(ocr=False)) | {"ocr": "reading (tesseract)..."}
             images = {name: future.result() for name, future in coming.items()}
         except AfterimageError as error:
             problem = problem_of(error, settings, self.path)
@@ -242,12 +254,10 @@ class Live:
 
     def audit(self, settings: Mapping[str, Any]) -> dict[str, Any]:
         """The audit with OCR (tesseract reads each image: slower, so asked for after)."""
-        from afterimage_video.perception.audit import audit_document
-
         if _fingerprint(settings) != self.latest:  # the page has moved on: spare the cores
             return {"ok": True, "stale": True}
         try:
-            return {"ok": True, "audit": audit_document(self.sequence(settings).audit())}
+            return {"ok": True, "audit": audit_json(self.sequence(settings).audit())}
         except AfterimageError as error:
             problem = problem_of(error, settings, self.path)
             return {"ok": False, "error": {"message": problem.message, "field": problem.field}}

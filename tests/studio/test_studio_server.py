@@ -166,6 +166,29 @@ def test_odd_settings_get_a_message_never_a_500(studio: Studio, odd: dict[str, o
     assert studio.request("POST", "/api/render", render_body(HELLO), studio.own_headers())[0] == 200
 
 
+def test_colour_settings_render_in_colour_and_audit_every_view(studio: Studio) -> None:
+    colour = {**HELLO, "channels": "rgb", "text_colour": "cyan", "background_colour": "white"}
+    status, body = studio.request("POST", "/api/render", render_body(colour), studio.own_headers())
+    answer = json.loads(body)
+    assert status == 200 and answer["ok"], answer
+    _, png = studio.request("GET", answer["images"]["bias"], headers=studio.own_headers())
+    bias = np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
+    assert (bias[..., 0] != bias[..., 1]).mean() > 0.1  # each channel its own choices
+    target = answer["audit"]["targets"][0]
+    assert answer["audit"]["exclusive"] and target["exclusive"]
+    views = ("red", "green", "blue", "luminance")
+    assert set(views) <= set(target["afterimage"]["views"])
+    # The page's summary of an image: its strongest view, here the red channel, the word's.
+    assert target["afterimage"]["view"] == "red"
+    assert target["afterimage"]["score"] == target["afterimage"]["views"]["red"]["score"]
+    for key, value in (("text_colour", "purple-ish"), ("channels", "cmyk")):
+        _, body = studio.request(
+            "POST", "/api/render", render_body({**colour, key: value}), studio.own_headers()
+        )
+        answer = json.loads(body)
+        assert not answer["ok"] and answer["error"]["field"] == key, answer
+
+
 def exported(studio: Studio, settings: dict[str, object], fmt: str) -> Path:
     """An export asked for as the page asks, waited for; the file it wrote."""
     body = json.dumps({"settings": settings, "format": fmt}).encode()
