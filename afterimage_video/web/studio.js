@@ -149,7 +149,20 @@
     { id: "order", key: "order", read: (/** @type {string} */ t) => t },
     { id: "display", key: "display", read: (/** @type {string} */ t) => t },
     { id: "title", key: "title", read: (/** @type {string} */ t) => t },
+    // Colour (docs/colour.md): any of these turns it on; rules a channel as --rules takes it.
+    { id: "channels", key: "channels", read: (/** @type {string} */ t) => t },
+    { id: "text-colour", key: "text_colour", read: (/** @type {string} */ t) => t.trim() },
+    {
+      id: "background-colour",
+      key: "background_colour",
+      read: (/** @type {string} */ t) => t.trim(),
+    },
   ];
+
+  /** A rule set a channel ("f6,f2,f6", or a preset's list of three), not one of the select's.
+   * @param {any} rules @returns {boolean} */
+  const perChannel = (rules) =>
+    Array.isArray(rules) || (typeof rules === "string" && rules.includes(","));
 
   /** @param {any} value @param {string} [key] @returns {string} */
   function shownValue(value, key) {
@@ -161,10 +174,10 @@
   function fillSelects() {
     const rules = $("rules");
     const names = [...Object.keys(data.rule_sets || {})];
-    if (typeof settings.rules === "string" && !names.includes(settings.rules))
-      names.push(settings.rules);
+    const single = perChannel(settings.rules) ? "f6" : settings.rules;
+    if (typeof single === "string" && !names.includes(single)) names.push(single);
     rules.replaceChildren(...names.map((name) => new Option(name, name)));
-    rules.value = settings.rules || "f6";
+    rules.value = single || "f6";
     const display = $("display");
     const displays = ["", ...(data.displays || [])];
     if (typeof settings.display === "string" && !displays.includes(settings.display))
@@ -175,7 +188,8 @@
   function applyToForm() {
     fillSelects();
     for (const field of FIELDS) $(field.id).value = shownValue(settings[field.key], field.key);
-    $("rules").value = settings.rules || "f6";
+    $("rules").value = perChannel(settings.rules) ? "f6" : settings.rules || "f6";
+    $("channel-rules").value = perChannel(settings.rules) ? shownValue(settings.rules) : "";
     renderTargets();
     showPairs();
   }
@@ -187,7 +201,7 @@
         delete settings[field.key];
       else settings[field.key] = value;
     }
-    settings.rules = $("rules").value;
+    settings.rules = $("channel-rules").value.trim() || $("rules").value;
   }
 
   // Targets: one row each, editing its table's keys (keys the row does not show are kept).
@@ -550,7 +564,9 @@
       };
       const cells = ["bias", "trigger", "afterimage"].map((name) => {
         const image = target[name];
-        return `${image.score.toFixed(2)}${image.ocr === null ? "" : ` (${JSON.stringify(image.ocr)})`}`;
+        // In colour the strongest view's score and reading, and the view named.
+        const read = image.ocr === null ? "" : ` (${JSON.stringify(image.ocr)})`;
+        return `${image.score.toFixed(2)}${read}${image.view ? ` in ${image.view}` : ""}`;
       });
       const row = document.createElement("tr");
       row.className = verdict;

@@ -11,6 +11,7 @@ from typing import Any
 from urllib.parse import urljoin
 
 import numpy as np
+import pytest
 from errorlines import the_error_line
 from PIL import Image, ImageFilter, ImageOps
 from playwright.sync_api import Page
@@ -229,3 +230,30 @@ def test_an_exported_preset_opens_again_with_every_setting(page: Page, studio: S
     settle(page)
     assert page.evaluate("afterimageStudio.settings") == settings
     assert page.input_value("#size") == "640x480" and page.input_value("#order") == "normal"
+
+
+@pytest.mark.slow
+def test_the_colour_fields_turn_colour_on_and_show_a_presets_colour(page: Page) -> None:
+    small = {"title": "t", "targets": [{"text": "hi"}], "seed": 1, "size": "400x300"}
+    page.evaluate(f"afterimageStudio.set({json.dumps(small | {'rules': 'f6'})})")
+    page.select_option("#channels", "rgb")
+    page.fill("#text-colour", "cyan")
+    page.fill("#background-colour", "white")
+    page.fill("#channel-rules", "f6,f2,f6")
+    page.wait_for_function("afterimageStudio.settings.rules === 'f6,f2,f6'")
+    settle(page)
+    assert page.evaluate("afterimageStudio.error") is None
+    settings = page.evaluate("afterimageStudio.settings")
+    assert (settings["channels"], settings["text_colour"]) == ("rgb", "cyan")
+    assert settings["background_colour"] == "white"
+    target = fetched_image(page, sources(page)["target-1"])
+    # In the target colours: the word cyan (red at a1; green and blue at their top level,
+    # as white's), on white.
+    colours = {tuple(c) for c in np.unique(target.reshape(-1, 3), axis=0).tolist()}
+    assert colours == {(0, 255, 255), (255, 255, 255)}
+    assert "in red" in page.inner_text("#audit")
+    preset = small | {"rules": ["f6", "f3", "f6"], "channels": "lms"}
+    page.evaluate(f"afterimageStudio.set({json.dumps(preset)})")
+    assert page.evaluate("afterimageStudio.error") is None
+    assert page.input_value("#channel-rules") == "f6,f3,f6"
+    assert page.input_value("#channels") == "lms" and page.input_value("#rules") == "f6"
