@@ -23,7 +23,7 @@ from afterimage_video.sequences.presets import load_preset, preset_inputs
 from afterimage_video.shapes.target import TextTarget
 from afterimage_video.web.analysis import COLUMNS
 from afterimage_video.web.design import CONDITIONS, ConditionTiming, Design, Stimulus
-from afterimage_video.web.page import grey_hex, page_html, png_data_uri
+from afterimage_video.web.page import colour_hex, grey_hex, page_html, png_data_uri
 from afterimage_video.web.player import segments_data, sequence_segments
 
 
@@ -110,6 +110,7 @@ def experiment_data(
     images: dict[str, str] = {}
     stimuli: dict[str, Any] = {}
     triggers_shown = []
+    in_colour = False
     size = None
     for name in used:
         stimulus = design.stimuli[name]
@@ -125,6 +126,7 @@ def experiment_data(
         for image, pixels in sequence_images(rendered).items():
             images[f"{name}/{image}"] = png_data_uri(pixels)
         triggers_shown.append(rendered.trigger_images[-1])
+        in_colour = in_colour or rendered.settings.colour is not None
         stimuli[name] = {
             "rules": (rendered.settings.colour or rendered.settings.rules).name,
             "target": _target_word(design, stimulus, rendered),
@@ -140,7 +142,9 @@ def experiment_data(
         "texts": dict(design.texts),
         "width": int(size[1]),
         "height": int(size[0]),
-        "surround": grey_hex(*triggers_shown),
+        # The triggers' mean, channel by channel where a stimulus is in colour (each cone
+        # class adapts to its own mean), as the player's; a grey design's mean grey.
+        "surround": (colour_hex if in_colour else grey_hex)(*triggers_shown),
         "columns": list(COLUMNS),  # of the results' CSV, which the analysis reads back
         "images": images,
         "stimuli": stimuli,

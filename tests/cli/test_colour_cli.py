@@ -138,3 +138,33 @@ def test_calibrate_channels_writes_a_page_that_tunes_each_primary(
     status, _, err = run_main(["calibrate", "--channels", "lms", "-o", tmp_path / "l.html"], capsys)
     assert status == 2 and "calibrate --channels lms: the page tunes the display's primaries" in err
     assert not (tmp_path / "l.html").exists()
+
+
+def test_an_experiment_with_a_colour_stimulus_has_its_mean_colour_around(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (tmp_path / "red.toml").write_text(
+        'title = "red"\ntargets = [{ text = "hi" }]\nsize = [200, 100]\nsquare = 10\nblur = 5\n'
+        'text_colour = "cyan"\nbackground_colour = "white"\n'
+    )
+    (tmp_path / "grey.toml").write_text(
+        'title = "grey"\ntargets = [{ text = "hi" }]\nsize = [200, 100]\nsquare = 10\nblur = 5\n'
+    )
+    (tmp_path / "design.toml").write_text(
+        'title = "t"\nquestion = "q"\n[timing.afterimage]\nbias_seconds = 1\ntrigger_seconds = 1\n'
+        "[timing.normal]\nbias_seconds = 1\ntrigger_seconds = 1\n"
+        '[stimuli]\nred = { preset = "red.toml" }\n'
+        'grey = { preset = "grey.toml" }\n'
+        '[[blocks]]\nname = "b"\nkind = "trials"\nstimuli = ["red", "grey"]\n'
+    )
+    page = tmp_path / "s.html"
+    status, _, err = run_main(["experiment", tmp_path / "design.toml", "-o", page], capsys)
+    assert status == 0, err
+    data = page_data(page)
+    triggers = [
+        decoded(data["images"][f"{n}/trigger-1"]).astype(np.float64) for n in ("red", "grey")
+    ]
+    mean = [int(np.floor(np.mean([t[..., c].mean() for t in triggers]) + 0.5)) for c in range(3)]
+    assert data["surround"] == "#" + "".join(f"{v:02x}" for v in mean)
+    assert len(set(mean)) > 1  # a colour, not a grey
+    assert data["stimuli"]["red"]["rules"] == "f6" and data["stimuli"]["grey"]["rules"] == "f6"
