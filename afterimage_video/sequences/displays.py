@@ -40,16 +40,38 @@ def display_rules(rules: RuleSet | None, profile: DisplayProfile) -> RuleSet | N
     return rules
 
 
-def display_note(rules: RuleSet | None, profile: DisplayProfile) -> str:
-    """One line for stderr: which display, and whether its tuned intensities are used."""
-    chosen = display_rules(rules, profile)
+def display_channel_rules(
+    channels: tuple[RuleSet, RuleSet, RuleSet] | None, profile: DisplayProfile
+) -> tuple[RuleSet, RuleSet, RuleSet] | None:
+    """A colour rule set on `profile`: each channel's paper rule set its tuned version, as
+    display_rules gives it for grey (one tuning for all three primaries: a profile holds one
+    a rule set)."""
+    if channels is None:
+        return None
+    red, green, blue = (display_rules(rules, profile) or rules for rules in channels)
+    return red, green, blue
+
+
+def _used(chosen: RuleSet | None, profile: DisplayProfile) -> str:
     name = DEFAULT_RULES if chosen is None else chosen.name
     if chosen is not None and chosen in profile.rules.values():
         tunes = next(key for key, value in profile.rules.items() if value == chosen)
-        used = f"rule set {name} ({tunes} as tuned on it)"
-    else:
-        used = f"rule set {name} (not tuned on this display: the paper's intensities)"
-    return f"display {profile.name}: {used}"
+        return f"{name} ({tunes} as tuned on it)"
+    return f"{name} (not tuned on this display: the paper's intensities)"
+
+
+def display_note(
+    rules: RuleSet | None,
+    profile: DisplayProfile,
+    channels: tuple[RuleSet, RuleSet, RuleSet] | None = None,
+) -> str:
+    """One line for stderr: which display, and whether its tuned intensities are used (for a
+    rule set a channel, each channel's in turn)."""
+    if channels is not None:
+        tuned = display_channel_rules(channels, profile) or channels
+        each = ", ".join(_used(chosen, profile) for chosen in tuned)
+        return f"display {profile.name}: rule sets per channel {each}"
+    return f"display {profile.name}: rule set {_used(display_rules(rules, profile), profile)}"
 
 
 def command_line_display(text: str) -> DisplayProfile:

@@ -84,12 +84,13 @@ def with_display(options: SequenceOptions) -> SequenceOptions:
     display = options.display
     if display is None:
         return options
-    from afterimage_video.sequences.displays import display_rules  # a display named only
+    from afterimage_video.sequences.displays import display_channel_rules, display_rules
 
     return replace(
         options,
         viewing=options.viewing or display.viewing,
         rules=display_rules(options.rules, display),
+        channel_rules=display_channel_rules(options.channel_rules, display),
     )
 
 

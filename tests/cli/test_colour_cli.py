@@ -168,3 +168,24 @@ def test_an_experiment_with_a_colour_stimulus_has_its_mean_colour_around(
     assert data["surround"] == "#" + "".join(f"{v:02x}" for v in mean)
     assert len(set(mean)) > 1  # a colour, not a grey
     assert data["stimuli"]["red"]["rules"] == "f6" and data["stimuli"]["grey"]["rules"] == "f6"
+
+
+def test_a_displays_tuned_rule_set_is_each_channels_that_names_it(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    tuned = [[1, 0.52, 1], [0, 0.3, 1], [0, 0.48, 2], [1, 0.7, 2]]
+    (tmp_path / "mine.toml").write_text(
+        'name = "mine"\ndpi = 98\ndistance_cm = 60\ngamma = 2.2\n'
+        f'[rules.f6]\nname = "f6-mine"\npairs = {json.dumps(tuned)}\n'
+    )
+    out = tmp_path / "m.json"
+    argv = ["render", "--text", "hi", "--rules", "f6,f2,f6", "--display", tmp_path / "mine.toml"]
+    status, _, err = run_main([*argv, "-o", out], capsys)
+    assert status == 0, err
+    channels = json.loads(out.read_text())["rules"]["channels"]
+    assert [c["name"] for c in channels] == ["f6-mine", "f2", "f6-mine"]
+    assert channels[0]["pairs"] == tuned == channels[2]["pairs"]
+    assert (
+        "display mine: rule sets per channel f6-mine (f6 as tuned on it), f2 (not tuned on this"
+        " display: the paper's intensities), f6-mine (f6 as tuned on it)"
+    ) in err

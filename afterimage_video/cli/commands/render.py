@@ -57,7 +57,8 @@ def run_render(args: argparse.Namespace) -> int:
     if options.display is not None:
         from afterimage_video.sequences.displays import display_note
 
-        notes = (display_note(options.rules, options.display), *notes)
+        note = display_note(options.rules, options.display, options.channel_rules)
+        notes = (note, *notes)
     for note in notes:
         tell(f"{PROG}: note: {note}")
     if args.audit:
