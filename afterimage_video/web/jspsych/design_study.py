@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 from afterimage_video.errors import InputError
-from afterimage_video.output.timeline import bias_duration, trigger_durations
+from afterimage_video.output.timing.timeline import bias_duration, trigger_durations
 from afterimage_video.web.design import CONDITIONS, Design
 from afterimage_video.web.experiment import (
     Overrides,

@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from afterimage_video.errors import InputError, OutputError
-from afterimage_video.output.clash import Input
+from afterimage_video.output.export.clash import Input
 from afterimage_video.program import PROG, package_version
 
 MARKER = "afterimage-study.json"

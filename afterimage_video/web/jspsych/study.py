@@ -29,9 +29,9 @@ from html import escape
 from importlib import resources
 from typing import Any
 
-from afterimage_video.output.manifest import manifest, to_json
-from afterimage_video.output.shown import BIAS, sequence_images
-from afterimage_video.output.stills import png_bytes
+from afterimage_video.output.timing.shown import BIAS, sequence_images
+from afterimage_video.output.writers.manifest import manifest, to_json
+from afterimage_video.output.writers.stills import png_bytes
 from afterimage_video.program import PROG, package_version
 from afterimage_video.rendering.pipeline import Rendered
 from afterimage_video.web.page import grey_hex

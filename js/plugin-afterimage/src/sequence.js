@@ -3,7 +3,7 @@
  * the order shown with their seconds (the paper's durations where none are given), the
  * parameters checked with messages that name the parameter, and the surround as a colour.
  * Pure functions, tested under Node (test/sequence.test.mjs) against the table of cases that
- * the videos' timeline (output/timeline.py) is held to, tests/cases/frame_plan.json.
+ * the videos' timeline (output/timing/timeline.py) is held to, tests/cases/frame_plan.json.
  */
 
 /**
@@ -48,7 +48,7 @@ export function biasDuration(given, triggers) {
 }
 
 /**
- * One duration per trigger, by output/timeline.py's rule: none given, the paper's; one, every
+ * One duration per trigger, by output/timing/timeline.py's rule: none given, the paper's; one, every
  * trigger gets it; two for three or more triggers, the first for all but the last; else one
  * per trigger.
  * @param {number | readonly number[] | null | undefined} given

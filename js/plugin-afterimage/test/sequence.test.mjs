@@ -1,5 +1,5 @@
 // The trial's sequence from its parameters, against the table of cases that the videos'
-// timeline (output/timeline.py) and the pages' frame plan (web/frameplan.js) are held to:
+// timeline (output/timing/timeline.py) and the pages' frame plan (web/frameplan.js) are held to:
 // the same durations, order and display frames for every case a single play can show.
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";

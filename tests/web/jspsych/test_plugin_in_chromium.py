@@ -24,7 +24,7 @@ from PIL import Image
 from playwright.sync_api import Page
 
 from afterimage_video.cli.main import main
-from afterimage_video.output.timeline import frame_at
+from afterimage_video.output.timing.timeline import frame_at
 
 pytestmark = pytest.mark.slow
 
