@@ -40,3 +40,15 @@ repos:
         language: system
         files: (\.(js|d\.ts)|tsconfig\.json)$
         pass_filenames: false
+      - id: tsc-study
+        name: tsc --checkJs (a jspsych study folder's scripts)
+        entry: node_modules/.bin/tsc --project tsconfig.study.json
+        language: system
+        files: (\.(js|d\.ts)|tsconfig.*\.json)$
+        pass_filenames: false
+      - id: tsc-study-experiment
+        name: tsc --checkJs (an experiment --jspsych folder's scripts)
+        entry: node_modules/.bin/tsc --project tsconfig.study-experiment.json
+        language: system
+        files: (\.(js|d\.ts)|tsconfig.*\.json)$
+        pass_filenames: false

@@ -62,6 +62,8 @@ checks:
 	$(NODE_BIN)/eslint --max-warnings 0 $(JS_LINTED)
 	$(NODE_BIN)/tsc --project tsconfig.json
 	$(NODE_BIN)/tsc --project js/plugin-afterimage/tsconfig.json
+	$(NODE_BIN)/tsc --project tsconfig.study.json
+	$(NODE_BIN)/tsc --project tsconfig.study-experiment.json
 	node --test --test-reporter=dot $(NODE_TESTS)
 	cd $(PLUGIN) && npm test --silent
 	$(BIN)/pytest -q -n auto

@@ -101,10 +101,29 @@ export default [
   },
   {
     // A study folder's scripts (web/jspsych/): classic scripts after jsPsych's, whose
-    // globals they use; timeline.js is the researcher's to edit.
+    // globals they use (study.d.ts); timeline.js is the researcher's to edit. Typed as the
+    // pages' are, by the two programs a folder can be (tsconfig.study*.json).
     files: ["afterimage_video/web/jspsych/*.js"],
-    languageOptions: { ecmaVersion: 2022, sourceType: "script", globals: globals.browser },
-    rules: { ...BUGS, strict: ["error", "global"] },
+    plugins: { "@typescript-eslint": tseslint.plugin },
+    languageOptions: {
+      ecmaVersion: 2022,
+      sourceType: "script",
+      globals: globals.browser,
+      parser: tseslint.parser,
+      parserOptions: {
+        project: [
+          "./tsconfig.study.json",
+          "./tsconfig.study-experiment.json",
+        ],
+        tsconfigRootDir: HERE,
+      },
+    },
+    rules: {
+      ...BUGS,
+      ...TYPED,
+      strict: ["error", "global"],
+      "no-restricted-globals": ["error", ...CONFUSING_GLOBALS],
+    },
   },
   {
     files: [

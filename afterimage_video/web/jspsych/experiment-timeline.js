@@ -130,7 +130,7 @@ function trials(block) {
     ],
     timeline_variables: block.stimuli.map((name) => ({ stimulus: name })),
     sample: {
-      type: "custom",
+      type: /** @type {const} */ ("custom"),
       fn: (/** @type {number[]} */ indices) => {
         order =
           block.order === "random"
@@ -142,6 +142,7 @@ function trials(block) {
   };
 }
 
+/** @type {JsPsychTimeline} */
 const timeline = [
   setup,
   { type: jsPsychPreload, images: afterimageTools.images() },

@@ -152,8 +152,8 @@ const afterimageTools = (function () {
   }
 
   /**
-   * @param {{ run: (timeline: unknown[]) => Promise<void> }} jsPsych
-   * @param {unknown[]} timeline
+   * @param {JsPsych} jsPsych
+   * @param {JsPsychTimeline} timeline
    */
   function start(jsPsych, timeline) {
     /** @type {{ onLoad?: (callback: () => void) => void } | undefined} */
@@ -166,9 +166,7 @@ const afterimageTools = (function () {
   }
 
   /**
-   * @param {{ data: { get: () => { csv: () => string, json: () => string,
-   *           localSave: (format: string, filename: string) => void } },
-   *           getDisplayElement: () => HTMLElement }} jsPsych
+   * @param {JsPsych} jsPsych
    * @param {string} name
    * @param {string} html
    */
