@@ -124,6 +124,13 @@ COMMANDS = (
         "add_experiment",
         "run_page_command",
     ),
+    Command(
+        "jspsych",
+        "a jsPsych study folder: one afterimage trial a sequence (takes what render takes)",
+        "jspsych",
+        "add_jspsych",
+        "run_jspsych",
+    ),
 )
 
 BY_NAME = {command.name: command for command in COMMANDS}
