@@ -10,7 +10,8 @@ trigger K's onset, the triggers before it having shown for their seconds.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -28,8 +29,7 @@ from afterimage_video.rendering.images import (
     Crosshair,
     blurred_cells,
     cells_to_pixels,
-    draw_crosshair,
-    grey_to_rgb,
+    paint_crosshair,
     to_greys,
 )
 from afterimage_video.rendering.pipeline import Rendered
@@ -104,6 +104,36 @@ class Fading:
         return seen
 
 
+BAND_PIXELS = 1 << 20  # from a million pixels on, a percept is computed in two bands at once
+BAND_ROWS = 64  # rows a band works on at a time: its temporaries stay in the cache
+
+
+def row_bands(height: int, width: int) -> tuple[tuple[slice, ...], ...]:
+    """The image's rows in runs of BAND_ROWS, dealt to two threads from BAND_PIXELS on (numpy
+    lets go of Python's lock in its loops, so on two cores the threads run at once): each
+    pixel's arithmetic is its own, so the result is the same however the rows are cut."""
+    runs = tuple(slice(top, min(top + BAND_ROWS, height)) for top in range(0, height, BAND_ROWS))
+    if height * width < BAND_PIXELS:
+        return (runs,)
+    half = (len(runs) + 1) // 2
+    return runs[:half], runs[half:]
+
+
+def in_bands(work: Callable[[slice], None], bands: tuple[tuple[slice, ...], ...]) -> None:
+    """`work` on every run of rows, each thread's runs in turn."""
+
+    def each(runs: tuple[slice, ...]) -> None:
+        for rows in runs:
+            work(rows)
+
+    if len(bands) == 1:
+        each(bands[0])
+        return
+    with ThreadPoolExecutor(len(bands), thread_name_prefix="percept-band") as pool:
+        for done in [pool.submit(each, runs) for runs in bands]:
+            done.result()
+
+
 class Afterimage:
     """An image seen after the bias, t + k w (t - b~) for a weight k w, as an image: greys
     round(f x 255), clipped to what a display shows (a percept lighter than white is white),
@@ -114,24 +144,40 @@ class Afterimage:
         red = image[..., 0]
         self.grey = bool((red == image[..., 1]).all() and (red == image[..., 2]).all())
         self.image, self.crosshair = image, crosshair
-        shown = (red if self.grey else image).astype(np.float64)
+        source = red if self.grey else image
         bias = adapted_bias if self.grey else adapted_bias[..., np.newaxis]
         # In grey levels, rounding's half added beforehand: one multiply-add a frame, in
         # single precision (to a 30,000th of a grey level), half the memory to go through.
-        difference = shown - bias * 255
-        self.largest = float(np.abs(difference).max())
-        self.difference = difference.astype(np.float32)
-        self.rounded = (shown + 0.5).astype(np.float32)
+        self.difference = np.empty(source.shape, np.float32)
+        self.rounded = np.empty(source.shape, np.float32)
+        self.bands = row_bands(*image.shape[:2])
+        largest: list[float] = []
+
+        def prepare(rows: slice) -> None:
+            shown = source[rows].astype(np.float64)
+            difference = shown - bias[rows] * 255
+            largest.append(float(np.abs(difference).max()))
+            self.difference[rows] = difference
+            self.rounded[rows] = shown + 0.5
+
+        in_bands(prepare, self.bands)
+        self.largest = max(largest)
 
     def at(self, weight: float) -> RGB:
         if weight * self.largest < 0.49:  # under half a grey level: the image itself
             return self.image
-        levels = np.multiply(self.difference, np.float32(weight))
-        levels += self.rounded
-        np.floor(levels, out=levels)
-        np.clip(levels, 0, 255, out=levels)
-        percept = levels.astype(np.uint8)
-        return draw_crosshair(grey_to_rgb(percept) if self.grey else percept, self.crosshair)
+        percept = np.empty(self.image.shape, np.uint8)
+        factor = np.float32(weight)
+
+        def draw(rows: slice) -> None:
+            levels = np.multiply(self.difference[rows], factor)
+            levels += self.rounded[rows]
+            np.floor(levels, out=levels)
+            np.clip(levels, 0, 255, out=levels)
+            percept[rows] = levels[..., np.newaxis] if self.grey else levels
+
+        in_bands(draw, self.bands)
+        return paint_crosshair(percept, self.crosshair)
 
 
 @dataclass(frozen=True)

@@ -192,7 +192,11 @@ def grey_to_rgb(grey: Grey) -> RGB:
 
 def draw_crosshair(image: RGB, crosshair: Crosshair) -> RGB:
     """A copy of the image with the crosshair at the centre pixel (width // 2, height // 2)."""
-    out = image.copy()
+    return paint_crosshair(image.copy(), crosshair)
+
+
+def paint_crosshair(out: RGB, crosshair: Crosshair) -> RGB:
+    """The crosshair drawn into `out` itself (an image of one's own), which is returned."""
     height, width = out.shape[:2]
     cx, cy = width // 2, height // 2
     start = -(crosshair.hairline_length // 2)
