@@ -10,6 +10,9 @@ from afterimage_video.output.pictures.exhibition import card_image, rest_image
 from afterimage_video.perception.fit import fit_rule_set
 from afterimage_video.perception.model import onset, pair_percept
 from afterimage_video.perception.previews import (
+    BAND_PIXELS,
+    BAND_ROWS,
+    Afterimage,
     Fading,
     OnScreen,
     Seconds,
@@ -134,3 +137,29 @@ def test_an_image_shown_before_any_bias_is_seen_as_it_is() -> None:
     frames = list(seen_frames(result, screens, 2))
     assert all(frame is trigger for frame in frames[:4])
     assert all(frame is result.bias_image for frame in frames[4:])
+
+
+def _percept_in_one_pass(image: np.ndarray, adapted: np.ndarray, weight: float) -> np.ndarray:
+    """The percept as one whole-image formula: greys floor(t + 0.5 + w (t - 255 b~)) in single
+    precision, clipped to 0..255."""
+    grey = bool((image[..., 0] == image[..., 1]).all() and (image[..., 0] == image[..., 2]).all())
+    shown = (image[..., 0] if grey else image).astype(np.float64)
+    bias = adapted if grey else adapted[..., np.newaxis]
+    difference = (shown - bias * 255).astype(np.float32)
+    levels = difference * np.float32(weight) + (shown + 0.5).astype(np.float32)
+    percept = np.clip(np.floor(levels), 0, 255).astype(np.uint8)
+    return np.stack((percept,) * 3, axis=-1) if grey else percept
+
+
+@pytest.mark.parametrize("colour", [False, True])
+def test_a_large_percept_cut_into_bands_of_rows_is_the_whole_image_s_formula(colour: bool) -> None:
+    # 1030 x 1100: over BAND_PIXELS, so two threads, and rows no whole number of BAND_ROWS.
+    height, width = 1030, 1100
+    assert height * width >= BAND_PIXELS and height % BAND_ROWS
+    generator = np.random.default_rng(5)
+    channels = generator.integers(0, 256, (height, width, 3 if colour else 1), dtype=np.uint8)
+    image = np.ascontiguousarray(np.broadcast_to(channels, (height, width, 3)))
+    adapted = generator.random((height, width))
+    crosshair = RenderSettings(targets=(TextTarget("a"),)).crosshair
+    expected = draw_crosshair(_percept_in_one_pass(image, adapted, 0.7), crosshair)
+    assert np.array_equal(Afterimage(image, adapted, crosshair).at(0.7), expected)
