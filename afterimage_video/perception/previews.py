@@ -180,6 +180,18 @@ class Afterimage:
         return paint_crosshair(percept, self.crosshair)
 
 
+def onset_percept(trigger: Intensities, adapted_bias: Intensities, weight: float) -> Intensities:
+    """t + k w (t - b~), as Fading.at takes it at the onset, in bands of rows like Afterimage."""
+    seen = np.empty_like(trigger)
+
+    def compute(rows: slice) -> None:
+        shown = trigger[rows]
+        seen[rows] = shown + weight * (shown - adapted_bias[rows])
+
+    in_bands(compute, row_bands(*trigger.shape[:2]))
+    return seen
+
+
 @dataclass(frozen=True)
 class Percepts:
     """A render as the eye meets it, computed once for the previews and the audit (the studio
@@ -205,8 +217,7 @@ def percepts(
     onsets, images = [], []
     for index, image in enumerate(rendered.trigger_images):
         weight = gain(model, onset(seconds.bias, seconds.trigger_start(index)))
-        trigger = shown.triggers[index]
-        onsets.append(trigger + weight * (trigger - adapted_bias))  # Fading's, at the onset
+        onsets.append(onset_percept(shown.triggers[index], adapted_bias, weight))
         images.append(Afterimage(image, adapted_bias, crosshair).at(weight))
     return Percepts(shown, tuple(onsets), tuple(images))
 
