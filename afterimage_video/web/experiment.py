@@ -46,7 +46,7 @@ def condition_timing(design: Design, overrides: Overrides) -> dict[str, Conditio
     return timing
 
 
-def _target_word(design: Design, stimulus: Stimulus, rendered: Rendered) -> str:
+def target_word(design: Design, stimulus: Stimulus, rendered: Rendered) -> str:
     """The word a stimulus is to be recognised as: the design's, or its preset's only word."""
     if stimulus.target is not None:
         return stimulus.target.strip()
@@ -74,7 +74,7 @@ def design_inputs(design: Design, allow_outside: bool = False) -> list[Input]:
     return inputs
 
 
-def _render(stimulus: Stimulus, allow_outside: bool) -> Rendered:
+def render_stimulus(stimulus: Stimulus, allow_outside: bool) -> Rendered:
     preset = load_preset(find_preset(stimulus.preset), allow_outside)
     return render(render_settings(preset.options))
 
@@ -114,7 +114,7 @@ def experiment_data(
     size = None
     for name in used:
         stimulus = design.stimuli[name]
-        rendered = _render(stimulus, allow_outside)
+        rendered = render_stimulus(stimulus, allow_outside)
         shape = rendered.bias_image.shape[:2]
         if size is not None and shape != size:
             message = (
@@ -129,7 +129,7 @@ def experiment_data(
         in_colour = in_colour or rendered.settings.colour is not None
         stimuli[name] = {
             "rules": (rendered.settings.colour or rendered.settings.rules).name,
-            "target": _target_word(design, stimulus, rendered),
+            "target": target_word(design, stimulus, rendered),
             "preset": stimulus.preset,
             "segments": _segments(design, stimulus, len(rendered.trigger_images), timing),
         }
