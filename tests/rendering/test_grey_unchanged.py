@@ -3,7 +3,7 @@ and manifest, byte for byte.
 
 tests/golden/grey-presets.json was written by tools/grey_hashes.py with the package
 of main first on the path (at ac46997, before colour renders; the same again at
-408da8f, and at 8a93c86, main after the split into folders, when colour was merged
+408da8f, and at 8a93c86 and e6ed8de, main after the split into folders, when colour was merged
 onto it); this test renders the presets with the package as it is now and compares.
 """
 
