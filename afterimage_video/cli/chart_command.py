@@ -72,7 +72,7 @@ def run_chart(args: argparse.Namespace) -> tuple[str, ...]:
         raise InputError(message)
     output: Path = args.output
     fmt = "png" if output.suffix.lower() == ".png" and "%" not in output.name else format_of(output)
-    if fmt in (None, "gif", "json"):
+    if fmt in (None, "gif", "json", "glb", "gltf"):
         message = f"{output}: a chart is written as .png, .mp4, .mov, .mkv or a PNG sequence"
         raise InputError(message)
     if args.profile is not None:

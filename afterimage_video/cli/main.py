@@ -89,7 +89,10 @@ def build_parser(command: str | None = None) -> Parser:
 def _add_render(commands: Any, with_options: bool) -> None:
     render = commands.add_parser("render", help="make the bias and trigger images")
     if with_options:
+        from afterimage_video.cli.xr_command import add_xr_distance
+
         add_render_options(render)
+        add_xr_distance(render.add_argument)
 
 
 def _add_rules(commands: Any, with_options: bool) -> None:
@@ -319,7 +322,7 @@ def run_render(args: argparse.Namespace) -> None:
         viewing=options.viewing,
         inputs=given_inputs(args),
     )
-    request = with_delivery(request, args)
+    request = replace(with_delivery(request, args), xr_distance=args.xr_distance)
     settings = replace(render_settings(options), ignore_naive_model=args.ignore_naive_model)
     with progress_on(sys.stderr) as progress:
         notes = (*unused, *export(settings, replace(request, progress=progress)))

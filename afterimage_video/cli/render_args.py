@@ -120,7 +120,8 @@ def add_render_options(render_parser: argparse.ArgumentParser) -> None:
         "--output",
         type=Path,
         metavar="OUT",
-        help="OUT.mp4 or OUT.gif: the video, plus its manifest OUT.json (OUT.json: manifest only)",
+        help="OUT.mp4 or OUT.gif: the video, plus its manifest OUT.json (OUT.json: manifest"
+        " only; OUT.glb or OUT.gltf: a glTF scene)",
     )
     _add_sheet_options(add)
     add_preview_options(add)

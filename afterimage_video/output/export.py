@@ -3,8 +3,9 @@
 :func:`export` renders, lays the images out on a timeline and hands every
 output to :func:`afterimage_video.output.atomic.write_all`, so a run writes all of
 them or none. The format follows the output's suffix: ``.mp4``, ``.mov``,
-``.mkv``, ``.gif``, a numbered PNG sequence, or ``.json`` for the manifest alone
-(see :mod:`afterimage_video.output.formats`).
+``.mkv``, ``.gif``, a numbered PNG sequence, ``.glb`` or ``.gltf`` for a 3D scene
+(:mod:`afterimage_video.output.scene`), or ``.json`` for the manifest alone (see
+:mod:`afterimage_video.output.formats`).
 
 The writers know nothing of grids; this module does, and tells them, as
 masks, which pixels are cell centres (whose greys the MP4 keeps within 2/255
@@ -26,7 +27,13 @@ from afterimage_video.grid import Geometry
 from afterimage_video.output.atomic import Writer, check_distinct
 from afterimage_video.output.clash import Input, Written, refuse_clashes
 from afterimage_video.output.exhibition import Exhibition
-from afterimage_video.output.formats import PNG_SEQUENCE, format_of, known_formats, size_problem
+from afterimage_video.output.formats import (
+    PNG_SEQUENCE,
+    SCENE_FORMATS,
+    format_of,
+    known_formats,
+    size_problem,
+)
 from afterimage_video.output.manifest import json_writer, manifest_path, sequence_manifest
 from afterimage_video.output.mp4_options import Mp4Options
 from afterimage_video.output.pngseq import (
@@ -72,6 +79,7 @@ class VideoRequest:
     # The files the caller read for this run (a preset, a rule-set or display file); the
     # targets' own files the request finds itself. No output may replace one.
     inputs: tuple[Input, ...] = ()
+    xr_distance: Fraction | None = None  # a glTF scene's quads, metres away; None: 1 m
 
 
 def _checked_timecode(timecode: str | None, fps: Fraction) -> str | None:
@@ -294,6 +302,11 @@ def _sequence(
     if fmt == "gif":
         loop = 0 if request.loop is None else request.loop
         return _gif_sequence(images, timeline, settings, loop)
+    if fmt in SCENE_FORMATS:
+        from afterimage_video.output.scene.writer import scene_sequence
+
+        scene = scene_sequence(fmt, images, timeline, request.viewing, request.xr_distance)
+        return _Sequence(scene.writer, scene.notes, {"plays": timing.plays, **scene.manifest})
     if fmt == "mp4" and request.profile != "hevc":
         mp4 = replace(request.mp4, timecode=_checked_timecode(request.timecode, timeline.fps))
         sequence = _mp4_sequence(output, images, timeline, settings, timing, mp4)
@@ -322,6 +335,10 @@ def _check_request(request: VideoRequest, geometry: Geometry) -> str | None:
         problem = size_problem(fmt, profile, geometry.width, geometry.height)
         if problem is not None:
             raise InputError(problem)
+    if request.xr_distance is not None:
+        from afterimage_video.output.scene.writer import check_distance_use
+
+        check_distance_use(fmt, request.xr_distance)
     if request.sheet is not None:
         from afterimage_video.output.sheets import check_sheet_path
 

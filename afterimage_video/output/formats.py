@@ -1,11 +1,11 @@
 """Which format an output path names, which profiles each format takes, and at which sizes.
 
 The extension chooses the container (.mp4, .mov, .mkv, .gif; .json for the
-manifest alone); a file name with an ffmpeg-style frame number (``%06d``,
-``%d``) and .png is a numbered PNG sequence. ``--profile`` chooses the codec
-within the container, and a profile that the container cannot hold is refused
-with the container that can. Of the sizes the tool takes (16 to 8192 px a
-side, :mod:`afterimage_video.limits`), every profile codes every one but those
+manifest alone; .glb and .gltf for a glTF scene, see output/scene/); a file name with
+an ffmpeg-style frame number (``%06d``, ``%d``) and .png is a numbered PNG sequence.
+``--profile`` chooses the codec within the container, and a profile that the container
+cannot hold is refused with the container that can. Of the sizes the tool takes (16 to
+8192 px a side, :mod:`afterimage_video.limits`), every profile codes every one but those
 :func:`size_problem` names; those are refused before any work.
 """
 
@@ -15,6 +15,8 @@ import re
 from pathlib import Path
 
 FORMATS = {".mp4": "mp4", ".mov": "mov", ".mkv": "mkv", ".gif": "gif", ".json": "json"}
+FORMATS |= {".glb": "glb", ".gltf": "gltf"}  # the timeline as a 3D scene
+SCENE_FORMATS = ("glb", "gltf")
 PNG_SEQUENCE = "png-sequence"
 # The profiles of each format, the default first.
 PROFILES = {
@@ -57,8 +59,8 @@ def profile_problem(profile: str, fmt: str) -> str | None:
     home = HOME[profile]
     if home == fmt:
         return None
-    if fmt in ("gif", PNG_SEQUENCE):
-        what = "a GIF" if fmt == "gif" else "a PNG sequence"
+    if fmt in ("gif", PNG_SEQUENCE, *SCENE_FORMATS):
+        what = {"gif": "a GIF", PNG_SEQUENCE: "a PNG sequence"}.get(fmt, "a glTF scene")
         return f"a profile is for video files; this writes {what}, exact by itself"
     if fmt == "json":
         return None  # the manifest alone: the profile is only recorded

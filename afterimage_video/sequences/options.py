@@ -19,7 +19,12 @@ from afterimage_video.errors import InputError
 from afterimage_video.grid import Geometry, size_problem, square_problem
 from afterimage_video.limits import seconds_text, total_text
 from afterimage_video.output.export import VideoRequest
-from afterimage_video.output.formats import CRF_PROFILES, default_profile, profile_problem
+from afterimage_video.output.formats import (
+    CRF_PROFILES,
+    SCENE_FORMATS,
+    default_profile,
+    profile_problem,
+)
 from afterimage_video.output.framerate import fps_shown
 from afterimage_video.output.mp4_options import DEFAULT_CRF, Mp4Options
 from afterimage_video.output.mp4_options import PROFILES as MP4_PROFILES
@@ -173,6 +178,12 @@ def _check_quality(options: SequenceOptions, fmt: str, sources: Sources) -> None
     if fmt == "gif" and options.crf is not None:
         message = f"{sources('crf')}: crf is for MP4 output; this writes a GIF, exact by itself"
         raise InputError(message)
+    if fmt in SCENE_FORMATS and options.crf is not None:
+        message = (
+            f"{sources('crf')}: crf is for MP4 output; this writes a glTF scene, whose textures"
+            " are the stills' own PNGs"
+        )
+        raise InputError(message)
     if fmt not in ("gif", "json") and options.profile is not None:
         problem = profile_problem(options.profile, fmt)
         if problem is not None:
@@ -263,8 +274,9 @@ def _check_timing(options: SequenceOptions, triggers: int, fmt: str, sources: So
     plays = 1
     if fmt != "gif":
         if options.loop == 0:
+            what = "a glTF scene's animation" if fmt in SCENE_FORMATS else "an MP4"
             message = (
-                f"{sources('loop')}: an MP4 cannot loop forever by itself: give the number"
+                f"{sources('loop')}: {what} cannot loop forever by itself: give the number"
                 f" of times to play it, 1..{limits.MAX_PLAYS} (0, forever, is for GIF)"
             )
             raise InputError(message)
