@@ -58,7 +58,12 @@ const TYPED = {
 
 export default [
   // Only what is named here is linted (the virtualenvs hold other projects' JavaScript).
-  { ignores: ["**/node_modules/", ".venv*/", ".tools/", "build/", "videos/"] },
+  // web/vendor/ holds npm code as built (tools/vendor-three), not ours to lint.
+  {
+    ignores: [
+      "**/node_modules/", ".venv*/", ".tools/", "build/", "videos/", "afterimage_video/web/vendor/",
+    ],
+  },
   js.configs.recommended,
   {
     files: ["afterimage_video/web/*.js"],
@@ -84,4 +89,12 @@ export default [
     languageOptions: { ecmaVersion: 2022, sourceType: "module", globals: globals.node },
     rules: BUGS,
   },
+  // Test scripts that run in Chromium, not Node (tests/web/test_scene_in_three.py, the
+  // xr page's test clock).
+  {
+    files: ["tests/web/*.browser.mjs", "tests/web/*.browser.js"],
+    languageOptions: { globals: globals.browser },
+    rules: BUGS,
+  },
+  { files: ["tests/web/*.browser.js"], languageOptions: { sourceType: "script" } },
 ];

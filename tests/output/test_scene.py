@@ -166,7 +166,7 @@ def test_every_quad_faces_the_viewer_at_the_papers_angle(written: Path) -> None:
 def test_the_roots_extras_hold_the_manifests_segments(written: Path) -> None:
     scene = read_scene(written / "scene.glb")
     root_index, root = scene.node("afterimage")
-    assert scene.json["scenes"] == [{"name": "afterimage", "nodes": [root_index]}]
+    assert scene.json["scenes"] == [{"name": "afterimage scene", "nodes": [root_index]}]
     extras = root["extras"]
     document = manifest(written)
     assert [(s["image"], s["first_frame"], s["frame_count"]) for s in extras["segments"]] == [

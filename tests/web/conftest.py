@@ -13,18 +13,43 @@ from pathlib import Path
 
 import pytest
 from pages_helpers import OpenPage
-from playwright.sync_api import Browser, Page, sync_playwright
+from playwright.sync_api import Browser, Page, Playwright, sync_playwright
 
 
 @pytest.fixture(scope="session")
-def browser() -> Iterator[Browser]:
+def playwright() -> Iterator[Playwright]:
+    """One Playwright for the session: its sync API runs once a process."""
+    with sync_playwright() as running:
+        yield running
+
+
+def chromium_executable() -> str:
     executable = shutil.which("chromium")
     if executable is None:
         pytest.fail("the browser tests need Debian's chromium: apt-get install chromium")
-    with sync_playwright() as playwright:
-        launched = playwright.chromium.launch(executable_path=executable)
-        yield launched
-        launched.close()
+    return executable
+
+
+@pytest.fixture(scope="session")
+def browser(playwright: Playwright) -> Iterator[Browser]:
+    launched = playwright.chromium.launch(executable_path=chromium_executable())
+    yield launched
+    launched.close()
+
+
+# WebGL without a GPU: ANGLE on SwiftShader, Chromium's software renderer, which it enables
+# only when asked (the three.js scene and the xr page draw with WebGL); module scripts (three.js
+# as npm ships it) from files.
+WEBGL_FLAGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist"]
+WEBGL_FLAGS += ["--allow-file-access-from-files"]
+
+
+@pytest.fixture(scope="session")
+def gl_browser(playwright: Playwright) -> Iterator[Browser]:
+    """A Chromium that draws WebGL on SwiftShader."""
+    launched = playwright.chromium.launch(executable_path=chromium_executable(), args=WEBGL_FLAGS)
+    yield launched
+    launched.close()
 
 
 @pytest.fixture

@@ -30,7 +30,8 @@ ELEMENT_ARRAY_BUFFER = 34963
 VISIBILITY = "KHR_node_visibility"
 POINTER = "KHR_animation_pointer"
 UNLIT = "KHR_materials_unlit"
-ROOT_NAME = "afterimage"
+ROOT_NAME = "afterimage"  # the root node: engines find the segments in its extras
+SCENE_NAME = "afterimage scene"
 
 
 @dataclass
@@ -167,7 +168,7 @@ def scene_document(parts: SceneParts, embed: bool) -> tuple[dict[str, Any], byte
         "asset": {"version": "2.0", "generator": parts.generator},
         "extensionsUsed": sorted([POINTER, UNLIT, VISIBILITY]),
         "scene": 0,
-        "scenes": [{"name": ROOT_NAME, "nodes": [0]}],
+        "scenes": [{"name": SCENE_NAME, "nodes": [0]}],
         "nodes": [root, *quad_nodes],
         "meshes": [
             {
