@@ -17,9 +17,12 @@
  *       Every image decoded before anything plays, so no onset waits for a decoder; one
  *       that cannot be decoded rejects it, naming the image.
  *
- *   measureRefresh(samples = 40) -> Promise<{period_ms, rate_hz, samples}>
- *       The display's refresh interval: the median of `samples` requestAnimationFrame
- *       intervals (a median, so that a frame missed while measuring does not count).
+ *   measureRefresh(samples = 40, requestFrame = requestAnimationFrame)
+ *           -> Promise<{period_ms, rate_hz, samples}>
+ *       The display's refresh interval: the median of `samples` frame intervals (a
+ *       median, so that a frame missed while measuring does not count). `requestFrame`
+ *       is where the frames come from: the window's by default, an XR session's in a
+ *       headset (xr.js).
  *
  *   framePlan(segments, period_ms) -> [{image, seconds, first_frame, frames}]
  *       Segments to display frames by the videos' rule: frameplan.js's, passed on.
@@ -34,8 +37,10 @@
  *       stage.show(image)   draws an image element or a {fill} at once.
  *       stage.onfit = fit => ...   called after every re-layout.
  *
- *   play(stage, plan, images, {period_ms, onOnset}) -> Playback
- *       Plays the frame plan from the next animation frame. Frames are counted, not
+ *   play(stage, plan, images, {period_ms, onOnset, requestFrame}) -> Playback
+ *       Plays the frame plan from the next animation frame (of `requestFrame`, the
+ *       window's by default; any object with show(image) is a stage: the XR page's quads
+ *       are one). Frames are counted, not
  *       timed: every requestAnimationFrame callback is one frame, plus the frames an
  *       interval over 1.5 periods skipped (each such interval is a miss, logged). An
  *       image goes up on the first callback whose frame index reaches its first frame.
@@ -90,7 +95,11 @@
  * @typedef {{ log: Onset[], start_ms: number | null, end_ms: number, frames: number,
  *             period_ms: number, stopped?: boolean }} Played
  * @typedef {{ log: Onset[], done: Promise<Played>, stop: () => void }} Playback
- * @typedef {{ period_ms: number, onOnset?: (entry: Onset) => void }} PlayOptions
+ * @typedef {(callback: (now: DOMHighResTimeStamp) => void) => unknown} RequestFrame
+ *     what gives the frames: the window's requestAnimationFrame, or an XR session's
+ * @typedef {{ show: (image: Picture | Fill) => void }} Shows  what play draws on
+ * @typedef {{ period_ms: number, onOnset?: (entry: Onset) => void,
+ *             requestFrame?: RequestFrame }} PlayOptions
  */
 
 const AfterimageEngine = (function () {
@@ -155,10 +164,12 @@ const AfterimageEngine = (function () {
 
   /**
    * @param {number} [samples]
+   * @param {RequestFrame} [requestFrame]
    * @returns {Promise<Refresh>}
    */
-  function measureRefresh(samples) {
+  function measureRefresh(samples, requestFrame) {
     const wanted = samples || 40;
+    const nextFrame = requestFrame || requestAnimationFrame;
     return new Promise((resolve) => {
       /** @type {number[]} */
       const stamps = [];
@@ -166,14 +177,14 @@ const AfterimageEngine = (function () {
       function tick(now) {
         stamps.push(now);
         if (stamps.length <= wanted) {
-          requestAnimationFrame(tick);
+          nextFrame(tick);
           return;
         }
         const intervals = stamps.slice(1).map((t, i) => t - stamps[i]);
         const period = median(intervals);
         resolve({ period_ms: period, rate_hz: 1000 / period, samples: intervals.length });
       }
-      requestAnimationFrame(tick);
+      nextFrame(tick);
     });
   }
 
@@ -281,7 +292,7 @@ const AfterimageEngine = (function () {
   }
 
   /**
-   * @param {Stage} stage
+   * @param {Shows} stage
    * @param {readonly Planned[]} plan
    * @param {Readonly<Record<string, Picture>>} images
    * @param {PlayOptions} options
@@ -290,6 +301,7 @@ const AfterimageEngine = (function () {
   function play(stage, plan, images, options) {
     const period = options.period_ms;
     const onOnset = options.onOnset || (() => {});
+    const nextFrame = options.requestFrame || requestAnimationFrame;
     const segments = plan.filter((segment) => segment.frames > 0);
     /** @type {Onset[]} */
     const log = [];
@@ -393,10 +405,10 @@ const AfterimageEngine = (function () {
         log.push(entry);
         onOnset(entry);
       }
-      requestAnimationFrame(tick);
+      nextFrame(tick);
     }
 
-    requestAnimationFrame(tick);
+    nextFrame(tick);
     return {
       log,
       done,
