@@ -21,7 +21,7 @@ NODE_TESTS := $(wildcard tests/web/*.test.mjs)
 NODE_BIN := node_modules/.bin
 NPM_INSTALLED := node_modules/.installed-by-npm-ci
 
-.PHONY: test test-latest checks videos lock lock-upgrade gallery clean
+.PHONY: test test-latest checks videos lock lock-upgrade gallery vendor clean
 
 $(NPM_INSTALLED): package-lock.json package.json
 	npm ci --no-audit --no-fund --loglevel=error
@@ -69,6 +69,12 @@ lock: $(UV)
 # Every locked version moved on to the newest release: then `make test`, and commit both.
 lock-upgrade: $(UV)
 	$(UV) lock --upgrade --python $(PYTHON)
+
+# three.js as the xr page inlines it (afterimage_video/web/vendor/three.min.js), built from the
+# locked npm package by the locked esbuild: after moving three on in package.json, then commit
+# it (tests/web/test_xr_page.py builds it again and compares).
+vendor: $(NPM_INSTALLED)
+	sh tools/vendor-three
 
 clean:
 	rm -rf $(VENV) .venv-latest $(TOOLS) build *.egg-info node_modules

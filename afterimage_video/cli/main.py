@@ -153,6 +153,12 @@ def _add_playlist(commands: Any, with_options: bool) -> None:
     add_playlist_command(commands)
 
 
+def _add_xr(commands: Any, with_options: bool) -> None:
+    from afterimage_video.cli.xr_command import add_xr_command
+
+    add_xr_command(commands, with_options)
+
+
 def _add_chart(commands: Any, with_options: bool) -> None:
     from afterimage_video.cli.chart_command import add_chart_command
 
@@ -172,6 +178,7 @@ COMMANDS: dict[str, Callable[[Any, bool], None]] = {
     "displays": _add_displays,
     "calibrate": _add_calibrate,
     **dict.fromkeys(PAGE_COMMANDS, add_page_commands),
+    "xr": _add_xr,
 }
 
 
@@ -434,6 +441,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                 tell(f"{PROG}: note: {note}")
         elif args.command in PAGE_COMMANDS:
             status = run_page_command(args)
+        elif args.command == "xr":
+            from afterimage_video.cli.xr_command import run_xr
+
+            run_xr(args)
         else:
             run_rules(args)
         _flush_stdout()  # here, so that a closed pipe or a full disk is met inside the try

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from afterimage_video.cli.terminal import say, tell
 from afterimage_video.errors import InputError
@@ -21,6 +21,11 @@ from afterimage_video.program import PROG
 
 # Like main.py, this imports what a command needs only when it runs (numpy, the pages):
 # main imports this module to build its parser.
+if TYPE_CHECKING:
+    from afterimage_video.output.exhibition import Exhibition
+    from afterimage_video.output.timeline import Timing
+    from afterimage_video.rendering.pipeline import Rendered
+    from afterimage_video.rendering.viewing import Viewing
 
 PAGE_COMMANDS = ("player", "experiment")
 PAGE_SUFFIXES = (".html", ".htm")
@@ -60,7 +65,13 @@ def add_page_commands(commands: Any, with_options: bool) -> None:
         metavar="SHOW.toml",
         help="the playlist's sequences (playlist command) instead of a preset or targets",
     )
-    for action in player._actions:
+    hide_video_options(player)
+
+
+def hide_video_options(parser: argparse.ArgumentParser) -> None:
+    """A page's parser built by render's: the options only a video file uses are hidden (and
+    refused when given), -o names the page."""
+    for action in parser._actions:
         if action.dest in _VIDEO_ONLY:
             action.help = argparse.SUPPRESS
         elif action.dest == "output":
@@ -165,28 +176,35 @@ def _refuse_video_options(args: argparse.Namespace) -> None:
             raise InputError(message)
 
 
-def run_player(args: argparse.Namespace) -> None:
+@dataclass(frozen=True)
+class PlayerSequence:
+    """A page's sequence: rendered, timed (rests, cards and --duration as the video has
+    them), titled, with the viewing it is shown at and the notes for the user."""
+
+    rendered: Rendered
+    timing: Timing
+    title: str
+    exhibition: Exhibition
+    viewing: Viewing | None
+    notes: tuple[str, ...]
+
+
+def player_sequence(args: argparse.Namespace, output: Path) -> PlayerSequence:
+    """The sequence a page command's options describe (the player's, the xr page's)."""
     from afterimage_video.cli.delivery_options import with_delivery
     from afterimage_video.cli.render_args import combined_options, given_inputs
-    from afterimage_video.output.atomic import write_all
     from afterimage_video.output.clash import Written, refuse_clashes
     from afterimage_video.output.export import sequence_inputs
     from afterimage_video.rendering.pipeline import render
     from afterimage_video.rendering.viewing import viewing_note
     from afterimage_video.sequences.catalogue import find_preset, preset_title
     from afterimage_video.sequences.options import geometry_of, render_settings, video_request
-    from afterimage_video.web.player import player_html
 
     _refuse_video_options(args)
-    output = page_output(args.output)
-    if args.playlist is not None:
-        write_all({output: text_writer(_playlist_page(args, output))})
-        return
     options, notes = combined_options(args)
     if options.loop == 0:
         message = "--loop 0 (forever) is for GIF; give the number of plays, 1..65536"
         raise InputError(message)
-    # Rests, cards and --duration as the video has them.
     request = with_delivery(video_request(options, None, None), args)
     request = replace(request, inputs=given_inputs(args))
     timing = replace(request.timing, plays=options.loop or 1)
@@ -194,12 +212,25 @@ def run_player(args: argparse.Namespace) -> None:
     refuse_clashes([Written("-o", output)], sequence_inputs(settings, request))
     rendered = render(settings)
     title = PROG if args.preset is None else preset_title(find_preset(args.preset))
-    html = player_html(rendered, timing, title, request.exhibition)
-    write_all({output: text_writer(html)})
     notes = (*notes, *rendered.notes)
     if options.viewing is not None:
         notes = (viewing_note(options.viewing, geometry_of(options)), *notes)
-    for note in notes:
+    return PlayerSequence(rendered, timing, title, request.exhibition, options.viewing, notes)
+
+
+def run_player(args: argparse.Namespace) -> None:
+    from afterimage_video.output.atomic import write_all
+    from afterimage_video.web.player import player_html
+
+    _refuse_video_options(args)
+    output = page_output(args.output)
+    if args.playlist is not None:
+        write_all({output: text_writer(_playlist_page(args, output))})
+        return
+    sequence = player_sequence(args, output)
+    html = player_html(sequence.rendered, sequence.timing, sequence.title, sequence.exhibition)
+    write_all({output: text_writer(html)})
+    for note in sequence.notes:
         tell(f"{PROG}: note: {note}")
 
 

@@ -1,4 +1,9 @@
-"""`render ... -o scene.glb` takes --xr-distance: how far the scene's quads stand."""
+"""`render ... -o scene.glb` takes --xr-distance; `xr ... -o show.html` writes the WebXR page.
+
+`xr` takes what `player` takes (render's options: targets, rule set, timing, rests and
+cards, --viewing and --display) and --xr-distance; the options only a video file uses are
+hidden and refused, as the player refuses them.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +11,9 @@ import argparse
 from fractions import Fraction
 from typing import Any
 
+from afterimage_video.cli.terminal import tell
 from afterimage_video.errors import InputError
+from afterimage_video.program import PROG
 
 
 def distance_argument(text: str) -> Fraction:
@@ -29,3 +36,36 @@ def add_xr_distance(add: Any) -> None:
         " paper's 98 dpi from 60 cm without either)",
     )
 
+
+def add_xr_command(commands: Any, with_options: bool) -> None:
+    xr = commands.add_parser(
+        "xr",
+        help="one self-contained WebXR page: the sequence head-locked in a headset, the"
+        " player in a plain browser",
+    )
+    if not with_options:
+        return
+    from afterimage_video.cli.pages import hide_video_options
+    from afterimage_video.cli.render_args import add_render_options
+
+    add_render_options(xr)
+    add_xr_distance(xr.add_argument)
+    hide_video_options(xr)
+
+
+def run_xr(args: argparse.Namespace) -> None:
+    from afterimage_video.cli.pages import page_output, player_sequence, text_writer
+    from afterimage_video.output.atomic import write_all
+    from afterimage_video.output.scene.geometry import DEFAULT_DISTANCE_M
+    from afterimage_video.web.xr import xr_html
+
+    output = page_output(args.output)
+    sequence = player_sequence(args, output)
+    distance = args.xr_distance or DEFAULT_DISTANCE_M
+    html = xr_html(
+        sequence.rendered, sequence.timing, sequence.title, sequence.exhibition,
+        sequence.viewing, distance,
+    )  # fmt: skip
+    write_all({output: text_writer(html)})
+    for note in sequence.notes:
+        tell(f"{PROG}: note: {note}")

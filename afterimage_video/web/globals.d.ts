@@ -5,6 +5,8 @@ interface Window {
   AfterimageFramePlan: typeof import("./frameplan.js");
   AfterimageEngine: typeof import("./engine.js");
   AfterimageCalibrate: typeof import("./calibrate.js");
+  /** three.js, as the xr page inlines it (vendor/three.min.js, built by tools/vendor-three). */
+  THREE: typeof import("three");
   /** A page's state and controls, for scripts and the tests (see each page's header). */
   afterimage: object | undefined;
 }

@@ -25,7 +25,8 @@ from afterimage_video.output.stills import png_bytes
 RGB = np.ndarray[Any, np.dtype[np.uint8]]
 
 _STYLE = re.compile(r'<link rel="stylesheet" href="([\w.-]+)" />')
-_SCRIPT = re.compile(r'<script src="([\w.-]+)"></script>')
+# A script may be in a folder of its own (vendor/three.min.js: npm code, built, not ours).
+_SCRIPT = re.compile(r'<script src="((?:[\w-]+/)?[\w.-]+)"></script>')
 _DATA = '<script type="application/json" id="afterimage-data">{}</script>'
 
 

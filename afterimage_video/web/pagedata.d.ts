@@ -18,6 +18,17 @@ interface PlayerData {
   segments: ShownSegment[];
 }
 
+/** xr.py's xr_data: the player's, and where the quads stand (output/scene/geometry.py). */
+interface XrData extends PlayerData {
+  xr: {
+    distance_m: number;
+    quad_m: [number, number]; // width, height
+    degrees: [number, number];
+    size: [number, number]; // px
+    viewing: string; // DPI@CM
+  };
+}
+
 type Condition = "afterimage" | "normal";
 
 /** experiment.py's experiment_data. */

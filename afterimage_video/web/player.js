@@ -170,7 +170,8 @@
 
   $("download-log").addEventListener("click", (event) => {
     event.stopPropagation();
-    const text = JSON.stringify(logDocument(), null, 1);
+    // The page's logDocument, which a script after this one may extend (xr.js does).
+    const text = JSON.stringify(api.logDocument(), null, 1);
     engine.download("afterimage-log.json", text, "application/json");
   });
   $("play").addEventListener("click", (event) => {
