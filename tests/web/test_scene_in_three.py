@@ -48,13 +48,12 @@ def scene(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return folder
 
 
-@pytest.fixture(scope="module")
-def drawn(gl_browser: Browser, scene: Path) -> dict:
+def drawn(browser: Browser, scene: Path) -> dict:
     """What the page draws at 0 s and at 2.5 s (in the trigger)."""
     if not THREE.is_dir():
         pytest.fail("three.js comes from npm: npm ci (make test runs it)")
     glb = base64.b64encode((scene / "scene.glb").read_bytes()).decode("ascii")
-    context = gl_browser.new_context()
+    context = browser.new_context()
     try:
         page = context.new_page()
         page.add_init_script(f"window.sceneGlb = {json.dumps(glb)};")
@@ -77,25 +76,22 @@ def still(folder: Path, name: str) -> np.ndarray:
     return np.asarray(Image.open(folder / f"{name}.png").convert("RGB"))
 
 
-def test_three_js_draws_the_bias_facing_the_camera_pixel_for_pixel(
-    drawn: dict, scene: Path
+def test_three_js_draws_the_bias_facing_the_camera_and_the_extras_switch_to_the_trigger(
+    gl_browser: Browser, scene: Path
 ) -> None:
-    at_start = drawn["drawn"][0]
+    """One page load for both drawings (three.js takes seconds to start on SwiftShader)."""
+    result = drawn(gl_browser, scene)
+    at_start, in_trigger = result["drawn"]
     assert at_start["shown"] == ["bias"]  # KHR_node_visibility's initial flags, applied
-    assert drawn["material"] == "MeshBasicMaterial"  # KHR_materials_unlit: no lighting
+    assert result["material"] == "MeshBasicMaterial"  # KHR_materials_unlit: no lighting
     bias = still(scene, "bias")
-    assert (drawn["width"], drawn["height"]) == (bias.shape[1], bias.shape[0])
+    assert (result["width"], result["height"]) == (bias.shape[1], bias.shape[0])
     # Seen from the front, not mirrored, unlit, unfiltered: the still, every pixel.
-    assert np.array_equal(pixels(drawn, at_start), bias)
+    assert np.array_equal(pixels(result, at_start), bias)
 
-
-def test_the_roots_extras_switch_to_the_trigger_where_the_timeline_does(
-    drawn: dict, scene: Path
-) -> None:
     manifest = json.loads((scene / "scene.json").read_text())
-    segments = drawn["extras"]["segments"]
+    segments = result["extras"]["segments"]
     assert [s["image"] for s in segments] == ["bias", "trigger-1"]
     assert segments[1]["first_frame"] == manifest["segments"][1]["first_frame"]
-    in_trigger = drawn["drawn"][1]
     assert in_trigger["shown"] == ["trigger-1"]
-    assert np.array_equal(pixels(drawn, in_trigger), still(scene, "trigger-1"))
+    assert np.array_equal(pixels(result, in_trigger), still(scene, "trigger-1"))

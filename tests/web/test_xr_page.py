@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from pagedata import page_data
-from pages_helpers import OpenPage, canvas_pixels
+from pages_helpers import OpenPage, canvas_pixels, wait_onset
 from PIL import Image
 from playwright.sync_api import Browser, Page
 
@@ -133,8 +133,7 @@ def test_without_a_headset_the_page_is_the_player(
     assert page.is_hidden("#enter-vr")
     assert "No VR here" in page.inner_text("#xr-status")
     page.keyboard.press("Space")
-    page.wait_for_selector("body[data-state=playing]", state="attached")
-    page.wait_for_timeout(300)  # the bias is up from the first frame, and stays for 60 s
+    wait_onset(page, "bias")  # up for 60 s
     bias = np.asarray(Image.open(tmp_path / "bias.png").convert("RGB"))
     assert np.array_equal(canvas_pixels(page), bias)
     page.keyboard.press("Escape")
