@@ -26,7 +26,7 @@ from afterimage_video.perception.model import (
 )
 from afterimage_video.rendering.images import (
     Crosshair,
-    box_blur,
+    blurred_cells,
     cells_to_pixels,
     draw_crosshair,
     grey_to_rgb,
@@ -57,9 +57,10 @@ def shown_images(rendered: Rendered) -> Shown:
     settings = rendered.settings
     geometry = settings.geometry
     bias = shown_bias(rendered)
+    # blurred_cells: box_blur's integers from the cells, as the trigger images are drawn
+    # (at 4K twenty times faster than blurring the upscaled image).
     triggers = tuple(
-        box_blur(cells_to_pixels(to_greys(t), geometry), settings.blur) / 255
-        for t in rendered.triggers
+        blurred_cells(to_greys(t), geometry, settings.blur) / 255 for t in rendered.triggers
     )
     return Shown(bias, triggers)
 
@@ -131,6 +132,37 @@ class Afterimage:
         np.clip(levels, 0, 255, out=levels)
         percept = levels.astype(np.uint8)
         return draw_crosshair(grey_to_rgb(percept) if self.grey else percept, self.crosshair)
+
+
+@dataclass(frozen=True)
+class Percepts:
+    """A render as the eye meets it, computed once for the previews and the audit (the studio
+    shows both on every change): the images shown, each trigger's percept at its onset
+    (intensities, which the audit scores) and the previews (images, as previews() draws
+    them), the adapted bias computed once for all."""
+
+    shown: Shown
+    onsets: tuple[Intensities, ...]
+    previews: tuple[RGB, ...]
+
+
+def percepts(
+    rendered: Rendered,
+    seconds: Seconds,
+    params: ModelParams | None = None,
+    viewing: Viewing | None = None,
+) -> Percepts:
+    model = rule_set_params(rendered.settings.rules, params)
+    shown = shown_images(rendered)
+    adapted_bias = adapted(shown.bias, model, viewing)
+    crosshair = rendered.settings.crosshair
+    onsets, images = [], []
+    for index, image in enumerate(rendered.trigger_images):
+        weight = gain(model, onset(seconds.bias, seconds.trigger_start(index)))
+        trigger = shown.triggers[index]
+        onsets.append(trigger + weight * (trigger - adapted_bias))  # Fading's, at the onset
+        images.append(Afterimage(image, adapted_bias, crosshair).at(weight))
+    return Percepts(shown, tuple(onsets), tuple(images))
 
 
 def previews(

@@ -11,10 +11,10 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
-from afterimage_video.output.exhibition import Exhibition
+from afterimage_video.output.pictures.exhibition import Exhibition
 from afterimage_video.output.scene.geometry import quad_for, scene_entry
-from afterimage_video.output.shown import sequence_images
-from afterimage_video.output.timeline import Timing
+from afterimage_video.output.timing.shown import sequence_images
+from afterimage_video.output.timing.timeline import Timing
 from afterimage_video.rendering.pipeline import Rendered
 from afterimage_video.rendering.viewing import Viewing
 from afterimage_video.web.page import grey_hex, page_html

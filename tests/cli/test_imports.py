@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 
+from afterimage_video.cli.table import COMMANDS, Command
+
 SMALL = ["--size", "160x120", "--square", "10", "--blur", "5", "--fps", "10"]
 SMALL += ["--bias-seconds", "1", "--trigger-seconds", "1"]
 
@@ -56,20 +58,24 @@ def test_a_word_render_loads_no_drawing_or_bitmap_reader(tmp_path: Path) -> None
     assert loaded_any(modules, *SHAPE_READERS) == []
     # A plain word in the grid font needs no shaping, and ffmpeg is found without
     # imageio-ffmpeg's lookup (which runs it once); a GIF's writer is not loaded either.
-    unused = ("uharfbuzz", "afterimage_video.shapes.shaping", "imageio_ffmpeg", "tomllib")
+    unused = ("uharfbuzz", "afterimage_video.shapes.text.shaping", "imageio_ffmpeg", "tomllib")
     # f6 is held to the naive model by the tests, and no display or preset is named.
     unused += ("afterimage_video.rules.naive_model", "afterimage_video.rendering.display")
     unused += ("afterimage_video.sequences.presets",)
-    assert loaded_any(modules, *unused, "afterimage_video.output.gif") == []
+    assert loaded_any(modules, *unused, "afterimage_video.output.writers.gif") == []
     # The grid font is read from its table of cells, so neither fontTools nor FreeType.
     assert loaded_any(modules, "fontTools", "freetype") == []
     # What it does use is loaded: the text layout, numpy and the MP4 writer.
-    assert {"afterimage_video.shapes.text", "afterimage_video.shapes.cellface", "numpy"} <= modules
-    assert "afterimage_video.output.mp4" in modules
+    assert {
+        "afterimage_video.shapes.text.text",
+        "afterimage_video.shapes.text.cellface",
+        "numpy",
+    } <= modules
+    assert "afterimage_video.output.writers.mp4" in modules
 
 
-MP4_WRITER = ("afterimage_video.output.mp4", "afterimage_video.output.h264")
-MP4_WRITER += ("afterimage_video.output.cabac", "afterimage_video.output.yuv")
+MP4_WRITER = ("afterimage_video.output.writers.mp4", "afterimage_video.output.codec.h264")
+MP4_WRITER += ("afterimage_video.output.codec.cabac", "afterimage_video.output.codec.yuv")
 
 
 @pytest.mark.slow
@@ -77,9 +83,9 @@ def test_a_gif_render_loads_no_mp4_writer_and_pillow_only_to_code_it(tmp_path: P
     out = tmp_path / "hello.gif"
     modules = loaded_modules(["render", "--text", "hi", *SMALL, "-o", str(out)], tmp_path)
     assert out.stat().st_size > 0
-    assert loaded_any(modules, *MP4_WRITER, "afterimage_video.output.piping") == []
+    assert loaded_any(modules, *MP4_WRITER, "afterimage_video.output.ffmpeg.piping") == []
     # Pillow codes the frames; its other formats' plugins (loaded by Image.save) are not.
-    assert {"afterimage_video.output.gif", "PIL.GifImagePlugin"} <= modules
+    assert {"afterimage_video.output.writers.gif", "PIL.GifImagePlugin"} <= modules
     assert loaded_any(modules, "PIL.PngImagePlugin", "PIL.JpegImagePlugin") == []
 
 
@@ -102,7 +108,7 @@ def test_a_pattern_render_loads_no_font_either(tmp_path: Path) -> None:
     )
     assert out.stat().st_size > 0
     assert loaded_any(modules, *SHAPE_READERS, *FONTS) == []
-    assert {"afterimage_video.shapes.patterns", "numpy"} <= modules
+    assert {"afterimage_video.shapes.grids.patterns", "numpy"} <= modules
 
 
 @pytest.mark.parametrize(
@@ -118,6 +124,40 @@ def test_listings_and_help_load_no_numpy(args: list[str], tmp_path: Path) -> Non
     modules = set(json.loads(done.stdout.splitlines()[-1])[1])
     assert loaded_any(modules, "numpy", "PIL", "fontTools", "afterimage_video.rendering") == []
     assert len(done.stdout.splitlines()) > 1  # it printed what was asked
+
+
+def modules_after(args: list[str]) -> set[str]:
+    """The modules loaded by a run of `args` that may end in SystemExit (--help does)."""
+    script = f"import sys\ntry:\n{LOADED.replace(chr(10), chr(10) + '    ')}\nexcept SystemExit:\n"
+    script += "    import json; print(json.dumps([0, sorted(sys.modules)]))\n"
+    done = subprocess.run(
+        [sys.executable, "-c", script, *args], capture_output=True, text=True, check=True
+    )
+    return set(json.loads(done.stdout.splitlines()[-1])[1])
+
+
+COMMAND_MODULES = "afterimage_video.cli.commands"
+SHARED_OPTIONS = "afterimage_video.cli.options"
+
+
+@pytest.mark.parametrize("args", [["--help"], ["rendr"], []])
+def test_the_list_of_commands_loads_none_of_their_modules(args: list[str]) -> None:
+    # The help, and the error for a word that names no command, print the table's lines.
+    modules = modules_after(args)
+    assert loaded_any(modules, COMMAND_MODULES, SHARED_OPTIONS) == []
+
+
+@pytest.mark.parametrize("command", COMMANDS, ids=lambda command: command.name)
+def test_a_command_loads_its_own_module_not_renders(command: Command) -> None:
+    modules = modules_after([command.name, "--help"])
+    assert f"{COMMAND_MODULES}.{command.module}" in modules
+    if command.name != "render":
+        assert f"{COMMAND_MODULES}.render" not in modules
+
+
+def test_a_listing_loads_no_render_options() -> None:
+    # Before the table, every command loaded render's options to build its parser.
+    assert loaded_any(modules_after(["rules", "list"]), SHARED_OPTIONS) == []
 
 
 def test_the_version_is_the_installed_packages() -> None:

@@ -1,4 +1,4 @@
-"""One Chromium (Debian's, through Playwright) for the whole test session, and pages in it.
+"""Pages in the one Chromium of the test session (Debian's, through Playwright: tests/conftest.py).
 
 Pages are opened with bypass_csp: the pages forbid every script but their own inline ones
 (their promise of no network access), which would also forbid Playwright's evaluated
@@ -7,35 +7,13 @@ expressions. What the pages fetch is checked by watching their requests instead.
 
 from __future__ import annotations
 
-import shutil
 from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from chromium import CHROMIUM_FLAGS, chromium_executable
 from pages_helpers import OpenPage
-from playwright.sync_api import Browser, Page, Playwright, sync_playwright
-
-
-@pytest.fixture(scope="session")
-def playwright() -> Iterator[Playwright]:
-    """One Playwright for the session: its sync API runs once a process."""
-    with sync_playwright() as running:
-        yield running
-
-
-def chromium_executable() -> str:
-    executable = shutil.which("chromium")
-    if executable is None:
-        pytest.fail("the browser tests need Debian's chromium: apt-get install chromium")
-    return executable
-
-
-@pytest.fixture(scope="session")
-def browser(playwright: Playwright) -> Iterator[Browser]:
-    launched = playwright.chromium.launch(executable_path=chromium_executable())
-    yield launched
-    launched.close()
-
+from playwright.sync_api import Browser, Page, Playwright
 
 # WebGL without a GPU: ANGLE on SwiftShader, Chromium's software renderer, which it enables
 # only when asked (the three.js scene and the xr page draw with WebGL); module scripts (three.js
@@ -47,7 +25,8 @@ WEBGL_FLAGS += ["--allow-file-access-from-files"]
 @pytest.fixture(scope="session")
 def gl_browser(playwright: Playwright) -> Iterator[Browser]:
     """A Chromium that draws WebGL on SwiftShader."""
-    launched = playwright.chromium.launch(executable_path=chromium_executable(), args=WEBGL_FLAGS)
+    arguments = [*CHROMIUM_FLAGS, *WEBGL_FLAGS]
+    launched = playwright.chromium.launch(executable_path=chromium_executable(), args=arguments)
     yield launched
     launched.close()
 

@@ -16,8 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from afterimage_video.output.framerate import fps_number, fps_rational
-from afterimage_video.output.timeline import Timeline
+from afterimage_video.output.timing.framerate import fps_number, fps_rational
+from afterimage_video.output.timing.timeline import Timeline
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from afterimage_video.errors import InputError
-from afterimage_video.output.formats import SCENE_FORMATS
+from afterimage_video.output.export.formats import SCENE_FORMATS
 from afterimage_video.output.scene.container import glb_bytes, gltf_bytes
 from afterimage_video.output.scene.document import SceneParts, scene_document
 from afterimage_video.output.scene.geometry import (
@@ -26,8 +26,8 @@ from afterimage_video.output.scene.geometry import (
     scene_entry,
 )
 from afterimage_video.output.scene.keys import animation_keys, rounding_note, segment_extras
-from afterimage_video.output.stills import png_bytes
-from afterimage_video.output.timeline import Timeline
+from afterimage_video.output.timing.timeline import Timeline
+from afterimage_video.output.writers.stills import png_bytes
 from afterimage_video.program import PROG, package_version
 from afterimage_video.rendering.viewing import Viewing
 
