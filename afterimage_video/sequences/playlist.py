@@ -54,8 +54,9 @@ from afterimage_video.output.writers.manifest import json_writer
 from afterimage_video.output.writers.pngseq import write_staged
 from afterimage_video.program import package_version
 from afterimage_video.rendering.pipeline import RenderSettings, render
+from afterimage_video.rendering.viewing import PAPER_DISTANCE_CM, PAPER_DPI, Viewing
 from afterimage_video.sequences.catalogue import find_preset
-from afterimage_video.sequences.options import render_settings, video_request
+from afterimage_video.sequences.options import render_settings, video_request, with_display
 from afterimage_video.sequences.presets import load_preset, preset_inputs
 from afterimage_video.sourcefile import read_toml, stands_at
 
@@ -327,3 +328,31 @@ def _manifest(
             for s in timeline.segments
         ],
     }
+
+
+def playlist_viewing(playlist: Playlist) -> Viewing | None:
+    """The viewing every item is made for, for what shows them all at one visual angle (the
+    xr page): each preset's viewing, or its display's; None (the paper's) where none gives
+    one. Items whose pixels would be seen at different angles are refused."""
+    viewings = [with_display(load_preset(item.preset).options).viewing for item in playlist.items]
+    first = viewings[0]
+    for index, (item, viewing) in enumerate(zip(playlist.items, viewings, strict=True), 1):
+        if _pixel_angle(viewing) != _pixel_angle(first):
+            message = (
+                f"{playlist.path}: items[{index}]: {item.preset.name} is made to be seen at"
+                f" {_viewing_text(viewing)}, the first item at {_viewing_text(first)}; one"
+                " page shows one visual angle: give presets of the same viewing"
+            )
+            raise InputError(message)
+    return first
+
+
+def _pixel_angle(viewing: Viewing | None) -> Fraction:
+    """What a pixel's visual angle goes by: dots per inch times distance (98@60 = 196@30)."""
+    if viewing is None:
+        return Fraction(PAPER_DPI) * Fraction(PAPER_DISTANCE_CM)
+    return viewing.dpi * viewing.distance_cm
+
+
+def _viewing_text(viewing: Viewing | None) -> str:
+    return "the paper's 98@60" if viewing is None else viewing.text

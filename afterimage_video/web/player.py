@@ -74,6 +74,12 @@ def player_html(
 def playlist_html(playlist: Playlist) -> str:
     """The page for a playlist: every item's sequence with its plays, card and rest, one
     after another, as the playlist's video has them; one image size for all."""
+    return page_html("player.html", playlist_data(playlist))
+
+
+def playlist_data(playlist: Playlist) -> dict[str, Any]:
+    """What the page of a playlist reads (player_data): every item's images, named
+    item-N/..., and segments in turn."""
     images: dict[str, RGB] = {}
     segments: list[Shown] = []
     last_triggers = []
@@ -94,4 +100,4 @@ def playlist_html(playlist: Playlist) -> str:
         last_triggers.append(last)
         images |= sequence.images
     surround = grey_hex(*last_triggers)
-    return page_html("player.html", player_data(playlist.title, images, segments, surround))
+    return player_data(playlist.title, images, segments, surround)

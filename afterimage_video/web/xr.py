@@ -3,7 +3,8 @@
 It carries what the player's does (the stills, every segment's seconds, the surround) and
 where the quads stand in a headset: the distance and the size that keep the visual angle
 of the viewing the sequence was made for, computed as the glTF scene computes them
-(output/scene/geometry.py), so the page and a .glb of the same sequence agree.
+(output/scene/geometry.py), so the page and a .glb of the same sequence agree. A playlist's
+page holds its items in turn, as the player's does, at the one visual angle they share.
 """
 
 from __future__ import annotations
@@ -17,8 +18,9 @@ from afterimage_video.output.timing.shown import sequence_images
 from afterimage_video.output.timing.timeline import Timing
 from afterimage_video.rendering.pipeline import Rendered
 from afterimage_video.rendering.viewing import Viewing
+from afterimage_video.sequences.playlist import Playlist, playlist_viewing
 from afterimage_video.web.page import grey_hex, page_html
-from afterimage_video.web.player import player_data, sequence_segments
+from afterimage_video.web.player import player_data, playlist_data, sequence_segments
 
 
 def xr_geometry(
@@ -44,6 +46,15 @@ def xr_html(
     shown = tuple(segment.image for segment in segments)
     images = sequence_images(rendered, shown, exhibition)
     surround = grey_hex(rendered.trigger_images[-1])
-    data = player_data(title, images, segments, surround)
+    return _xr_page(player_data(title, images, segments, surround), viewing, distance)
+
+
+def xr_playlist_html(playlist: Playlist, distance: Fraction) -> str:
+    """The page for a playlist: its items in turn, as the player's page of it plays them, at
+    the one visual angle they share."""
+    return _xr_page(playlist_data(playlist), playlist_viewing(playlist), distance)
+
+
+def _xr_page(data: dict[str, Any], viewing: Viewing | None, distance: Fraction) -> str:
     size = (data["width"], data["height"])
     return page_html("xr.html", {**data, "xr": xr_geometry(size, viewing, distance)})

@@ -63,3 +63,60 @@ def test_the_page_must_be_html(capsys: pytest.CaptureFixture[str], tmp_path: Pat
     with pytest.raises(SystemExit):
         main(["xr", *QUICK, "-o", str(tmp_path / "x.glb")])
     assert "give the page to write, -o OUT.html" in the_error_line(capsys.readouterr().err)
+
+
+def write_playlist(folder: Path, viewings: tuple[str, str]) -> Path:
+    """Two small presets, each made for its viewing, in a playlist with plays, rests and a
+    card."""
+    for name, seed, viewing in (("one", 1, viewings[0]), ("two", 2, viewings[1])):
+        (folder / f"{name}.toml").write_text(
+            f'title = "{name}"\nseed = {seed}\nviewing = "{viewing}"\n'
+            "size = [160, 120]\nsquare = 10\nblur = 5\n"
+            'targets = [{ pattern = "checkerboard" }]\nbias_seconds = 2\ntrigger_seconds = 1\n'
+        )
+    show = folder / "show.toml"
+    show.write_text(
+        'title = "room 2"\nrest_seconds = 1\n[[items]]\npreset = "one.toml"\nplays = 2\n'
+        '[[items]]\npreset = "two.toml"\ncard = "Look at the cross"\ncard_seconds = 0.5\n'
+    )
+    return show
+
+
+def test_a_playlist_plays_as_the_players_page_of_it_at_its_angle(tmp_path: Path) -> None:
+    # 227 dpi from 50 cm and 454 dpi from 25 cm: one pixel, one angle.
+    show = write_playlist(tmp_path, ("227@50", "454@25"))
+    page, player = tmp_path / "show.html", tmp_path / "player.html"
+    assert main(["xr", "--playlist", str(show), "--xr-distance", "2", "-o", str(page)]) == 0
+    assert main(["player", "--playlist", str(show), "-o", str(player)]) == 0
+    data, played = page_data(page), page_data(player)
+    assert data["title"] == "room 2"
+    assert data["segments"] == played["segments"] and data["images"] == played["images"]
+    assert [s["image"] for s in data["segments"]][:4] == [
+        "item-1/bias", "item-1/trigger-1", "item-1/rest", "item-1/bias",
+    ]  # fmt: skip
+    width_cm = 160 / 227 * 2.54
+    assert data["xr"]["viewing"] == "227@50" and data["xr"]["distance_m"] == 2
+    assert data["xr"]["quad_m"][0] == pytest.approx(2 * width_cm / 50, rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("extra", "viewings", "says"),
+    [
+        ([], ("227@50", "98@60"), "items[2]: two.toml is made to be seen at 98@60, the first"),
+        (["--seed", "3"], ("98@60", "98@60"), "--playlist with --seed"),
+        (["--fps", "60"], ("98@60", "98@60"), "--fps is for video files"),
+    ],
+)
+def test_a_playlist_it_cannot_show_is_refused(
+    capsys: pytest.CaptureFixture[str],
+    tmp_path: Path,
+    extra: list[str],
+    viewings: tuple[str, str],
+    says: str,
+) -> None:
+    show, out = write_playlist(tmp_path, viewings), tmp_path / "x.html"
+    with pytest.raises(SystemExit) as stopped:
+        main(["xr", "--playlist", str(show), *extra, "-o", str(out)])
+    assert stopped.value.code == 2
+    assert says in the_error_line(capsys.readouterr().err)
+    assert not out.exists()

@@ -196,6 +196,41 @@ def test_in_a_headset_the_onsets_fall_on_their_planned_xr_frames(
     assert page.errors == []
 
 
+def short_playlist(folder: Path) -> Path:
+    """Two small presets, the first played twice with rests, the second after a card."""
+    for name, seed in (("one", 1), ("two", 2)):
+        (folder / f"{name}.toml").write_text(
+            f'title = "{name}"\nseed = {seed}\nsize = [160, 120]\nsquare = 10\nblur = 5\n'
+            'targets = [{ pattern = "checkerboard" }]\nbias_seconds = 0.3\n'
+            "trigger_seconds = 0.15\n"
+        )
+    show = folder / "show.toml"
+    show.write_text(
+        'rest_seconds = 0.1\n[[items]]\npreset = "one.toml"\nplays = 2\n'
+        '[[items]]\npreset = "two.toml"\ncard = "Look at the cross"\ncard_seconds = 0.1\n'
+    )
+    return show
+
+
+def test_in_a_headset_a_playlists_items_play_in_turn_on_their_planned_xr_frames(
+    headset: OpenPage, tmp_path: Path
+) -> None:
+    out = tmp_path / "show.html"
+    assert main(["xr", "--playlist", str(short_playlist(tmp_path)), "-o", str(out)]) == 0
+    segments = page_data(out)["segments"]
+    page = headset(out, size=(480, 360))
+    enter_vr(page)
+    press(page, "trigger")
+    wait_xr(page, "done")
+    log = page.evaluate("afterimage.xr.log")
+    assert [entry["image"] for entry in log] == [s["image"] for s in segments]
+    assert [entry["image"] for entry in log][5:7] == ["item-1/rest", "item-2/card"]
+    planned = planned_first_frames([s["seconds"] for s in segments], HZ)
+    assert [entry["planned_frame"] for entry in log] == planned
+    assert [entry["frame"] for entry in log] == planned
+    assert page.errors == []
+
+
 def rotation(quaternion: list[float]) -> np.ndarray:
     """The rotation matrix of a unit quaternion (x, y, z, w)."""
     x, y, z, w = quaternion

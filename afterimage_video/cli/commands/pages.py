@@ -25,6 +25,7 @@ if TYPE_CHECKING:
     from afterimage_video.output.timing.timeline import Timing
     from afterimage_video.rendering.pipeline import Rendered
     from afterimage_video.rendering.viewing import Viewing
+    from afterimage_video.sequences.playlist import Playlist
 
 PAGE_SUFFIXES = (".html", ".htm")
 
@@ -53,13 +54,17 @@ def add_player(player: argparse.ArgumentParser) -> None:
     from afterimage_video.cli.options.render import add_render_options
 
     add_render_options(player)
-    player.add_argument(
+    add_playlist_option(player)
+    hide_video_options(player)
+
+
+def add_playlist_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
         "--playlist",
         type=Path,
         metavar="SHOW.toml",
         help="the playlist's sequences (playlist command) instead of a preset or targets",
     )
-    hide_video_options(player)
 
 
 def hide_video_options(parser: argparse.ArgumentParser) -> None:
@@ -214,12 +219,11 @@ def player_sequence(args: argparse.Namespace, output: Path) -> PlayerSequence:
 
 def run_player(args: argparse.Namespace) -> None:
     from afterimage_video.output.export.atomic import write_all
-    from afterimage_video.web.player import player_html
+    from afterimage_video.web.player import player_html, playlist_html
 
-    _refuse_video_options(args)
     output = page_output(args.output)
     if args.playlist is not None:
-        write_all({output: text_writer(_playlist_page(args, output))})
+        write_all({output: text_writer(playlist_html(playlist_of(args, output)))})
         return
     sequence = player_sequence(args, output)
     html = player_html(sequence.rendered, sequence.timing, sequence.title, sequence.exhibition)
@@ -228,16 +232,18 @@ def run_player(args: argparse.Namespace) -> None:
         tell(f"{PROG}: note: {note}")
 
 
-# Besides these, every option the player takes is a render option, which the playlist's
+# Besides these, every option a page takes is a render option, which the playlist's
 # presets set themselves.
-_PLAYLIST_OWN = {"command", "output", "playlist", "allow_outside_paths"}
+_PLAYLIST_OWN = {"command", "output", "playlist", "allow_outside_paths", "xr_distance"}
 
 
-def _playlist_page(args: argparse.Namespace, output: Path) -> str:
+def playlist_of(args: argparse.Namespace, output: Path) -> Playlist:
+    """The playlist of a page command's --playlist, alone: a render option beside it is
+    refused, as is a page that would replace one of the files it reads."""
     from afterimage_video.output.export.clash import Written, refuse_clashes
     from afterimage_video.sequences.playlist import load_playlist, playlist_inputs
-    from afterimage_video.web.player import playlist_html
 
+    _refuse_video_options(args)
     given = [
         name
         for name, value in vars(args).items()
@@ -253,4 +259,4 @@ def _playlist_page(args: argparse.Namespace, output: Path) -> str:
         raise InputError(message)
     playlist = load_playlist(args.playlist)
     refuse_clashes([Written("-o", output)], playlist_inputs(playlist))
-    return playlist_html(playlist)
+    return playlist

@@ -1,8 +1,8 @@
 """`afterimage-video xr ... -o show.html`: the WebXR page; and render's --xr-distance.
 
 `xr` takes what `player` takes (render's options: targets, rule set, timing, rests and
-cards, --viewing and --display) and --xr-distance; the options only a video file uses are
-hidden and refused, as the player refuses them. `render ... -o scene.glb` takes
+cards, --viewing and --display; or --playlist) and --xr-distance; the options only a video
+file uses are hidden and refused, as the player refuses them. `render ... -o scene.glb` takes
 --xr-distance too (add_xr_distance, called by cli/commands/render.py).
 """
 
@@ -39,23 +39,33 @@ def add_xr_distance(add: Any) -> None:
 
 
 def add_xr(xr: argparse.ArgumentParser) -> None:
-    from afterimage_video.cli.commands.pages import hide_video_options
+    from afterimage_video.cli.commands.pages import add_playlist_option, hide_video_options
     from afterimage_video.cli.options.render import add_render_options
 
     add_render_options(xr)
     add_xr_distance(xr.add_argument)
+    add_playlist_option(xr)
     hide_video_options(xr)
 
 
 def run_xr(args: argparse.Namespace) -> int:
-    from afterimage_video.cli.commands.pages import page_output, player_sequence, text_writer
+    from afterimage_video.cli.commands.pages import (
+        page_output,
+        player_sequence,
+        playlist_of,
+        text_writer,
+    )
     from afterimage_video.output.export.atomic import write_all
     from afterimage_video.output.scene.geometry import DEFAULT_DISTANCE_M
-    from afterimage_video.web.xr import xr_html
+    from afterimage_video.web.xr import xr_html, xr_playlist_html
 
     output = page_output(args.output)
-    sequence = player_sequence(args, output)
     distance = args.xr_distance or DEFAULT_DISTANCE_M
+    if args.playlist is not None:
+        html = xr_playlist_html(playlist_of(args, output), distance)
+        write_all({output: text_writer(html)})
+        return 0
+    sequence = player_sequence(args, output)
     html = xr_html(
         sequence.rendered, sequence.timing, sequence.title, sequence.exhibition,
         sequence.viewing, distance,
