@@ -12,6 +12,7 @@ import pytest
 from errorlines import the_error_line
 from gltfread import read_scene
 from pagedata import page_data
+from playlists import write_playlist
 
 from afterimage_video.cli.main import main
 
@@ -63,23 +64,6 @@ def test_the_page_must_be_html(capsys: pytest.CaptureFixture[str], tmp_path: Pat
     with pytest.raises(SystemExit):
         main(["xr", *QUICK, "-o", str(tmp_path / "x.glb")])
     assert "give the page to write, -o OUT.html" in the_error_line(capsys.readouterr().err)
-
-
-def write_playlist(folder: Path, viewings: tuple[str, str]) -> Path:
-    """Two small presets, each made for its viewing, in a playlist with plays, rests and a
-    card."""
-    for name, seed, viewing in (("one", 1, viewings[0]), ("two", 2, viewings[1])):
-        (folder / f"{name}.toml").write_text(
-            f'title = "{name}"\nseed = {seed}\nviewing = "{viewing}"\n'
-            "size = [160, 120]\nsquare = 10\nblur = 5\n"
-            'targets = [{ pattern = "checkerboard" }]\nbias_seconds = 2\ntrigger_seconds = 1\n'
-        )
-    show = folder / "show.toml"
-    show.write_text(
-        'title = "room 2"\nrest_seconds = 1\n[[items]]\npreset = "one.toml"\nplays = 2\n'
-        '[[items]]\npreset = "two.toml"\ncard = "Look at the cross"\ncard_seconds = 0.5\n'
-    )
-    return show
 
 
 def test_a_playlist_plays_as_the_players_page_of_it_at_its_angle(tmp_path: Path) -> None:

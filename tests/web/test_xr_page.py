@@ -18,6 +18,7 @@ import pytest
 from pagedata import page_data
 from pages_helpers import OpenPage, canvas_pixels, wait_onset
 from PIL import Image
+from playlists import write_playlist
 from playwright.sync_api import Browser, Page
 
 from afterimage_video.cli.main import main
@@ -196,27 +197,12 @@ def test_in_a_headset_the_onsets_fall_on_their_planned_xr_frames(
     assert page.errors == []
 
 
-def short_playlist(folder: Path) -> Path:
-    """Two small presets, the first played twice with rests, the second after a card."""
-    for name, seed in (("one", 1), ("two", 2)):
-        (folder / f"{name}.toml").write_text(
-            f'title = "{name}"\nseed = {seed}\nsize = [160, 120]\nsquare = 10\nblur = 5\n'
-            'targets = [{ pattern = "checkerboard" }]\nbias_seconds = 0.3\n'
-            "trigger_seconds = 0.15\n"
-        )
-    show = folder / "show.toml"
-    show.write_text(
-        'rest_seconds = 0.1\n[[items]]\npreset = "one.toml"\nplays = 2\n'
-        '[[items]]\npreset = "two.toml"\ncard = "Look at the cross"\ncard_seconds = 0.1\n'
-    )
-    return show
-
-
 def test_in_a_headset_a_playlists_items_play_in_turn_on_their_planned_xr_frames(
     headset: OpenPage, tmp_path: Path
 ) -> None:
     out = tmp_path / "show.html"
-    assert main(["xr", "--playlist", str(short_playlist(tmp_path)), "-o", str(out)]) == 0
+    show = write_playlist(tmp_path, seconds=("0.3", "0.15", "0.1", "0.1"))
+    assert main(["xr", "--playlist", str(show), "-o", str(out)]) == 0
     segments = page_data(out)["segments"]
     page = headset(out, size=(480, 360))
     enter_vr(page)
