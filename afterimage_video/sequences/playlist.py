@@ -13,11 +13,11 @@ A playlist is a TOML file::
 
 Top-level keys (`rest_seconds`, `rest_level`, `card`, `card_seconds`) are the
 defaults of every item; an item can set its own, and `plays`. All items must
-share one image size; the file's frame rate is the playlist's `fps`, or the
-first item's. Each item is rendered as its preset says, its images named
-``item-N/bias`` and so on, and the items' timelines are laid end to end, so
-the distinct images of all items are coded once each, whatever the plays.
-The manifest lists every item with its ``first_frame`` and ``frame_count``.
+share one image size (and, for a glTF scene, one visual angle); the file's frame
+rate is the playlist's `fps`, or the first item's. Each item is rendered as its
+preset says, its images named ``item-N/bias`` and so on, and the items' timelines
+are laid end to end, so the distinct images of all items are coded once each,
+whatever the plays. The manifest lists every item with its ``first_frame`` and ``frame_count``.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ from afterimage_video.errors import InputError
 from afterimage_video.limits import MAX_TOTAL_SECONDS, total_text
 from afterimage_video.output.export.atomic import Writer
 from afterimage_video.output.export.clash import Input, refuse_clashes
-from afterimage_video.output.export.delivery import any_format_sequence
+from afterimage_video.output.export.delivery import Delivered, any_format_sequence
 from afterimage_video.output.export.export import (
     cell_centre_mask,
     crosshair_mask,
@@ -41,6 +41,7 @@ from afterimage_video.output.export.export import (
     output_manifest,
     written_outputs,
 )
+from afterimage_video.output.export.formats import SCENE_FORMATS
 from afterimage_video.output.export.request import VideoRequest
 from afterimage_video.output.pictures.exhibition import (
     DEFAULT_CARD_SECONDS,
@@ -246,12 +247,23 @@ def playlist_inputs(playlist: Playlist) -> list[Input]:
     return inputs
 
 
-def render_playlist(playlist: Playlist, output: Path, profile: str | None) -> tuple[str, ...]:
-    """Render every item and write them as one file (and its manifest); all or nothing."""
+def render_playlist(
+    playlist: Playlist, output: Path, profile: str | None, xr_distance: Fraction | None = None
+) -> tuple[str, ...]:
+    """Render every item and write them as one file (and its manifest); all or nothing. A
+    glTF scene's quads are `xr_distance` metres away (None: 1 m)."""
+    from afterimage_video.output.scene.writer import check_distance_use
+
     fmt = output_format(output)
-    if fmt not in VIDEO_FORMATS:
-        message = f"{output}: a playlist is written as .mp4, .mov, .mkv or a PNG sequence"
+    if fmt not in VIDEO_FORMATS + SCENE_FORMATS:
+        message = (
+            f"{output}: a playlist is written as .mp4, .mov, .mkv, a PNG sequence or a glTF"
+            " scene (.glb, .gltf)"
+        )
         raise InputError(message)
+    check_distance_use(fmt, xr_distance)
+    # Before any work: the items' one visual angle, which the scene's quads keep.
+    viewing = playlist_viewing(playlist) if fmt in SCENE_FORMATS else None
     refuse_clashes(written_outputs(VideoRequest(output=output), 0, fmt), playlist_inputs(playlist))
     images: dict[str, RGB] = {}
     segments: list[Segment] = []
@@ -291,7 +303,13 @@ def render_playlist(playlist: Playlist, output: Path, profile: str | None) -> tu
         )
         raise InputError(message)
     request = replace(first_request, output=output, profile=profile)
-    delivered = any_format_sequence(output, fmt, images, timeline, request, probes)
+    if fmt in SCENE_FORMATS:
+        from afterimage_video.output.scene.writer import scene_sequence
+
+        scene = scene_sequence(fmt, images, timeline, viewing, xr_distance)
+        delivered = Delivered(scene.writer, scene.notes, scene.manifest)
+    else:
+        delivered = any_format_sequence(output, fmt, images, timeline, request, probes)
     document = _manifest(playlist, timeline, entries, fmt, delivered.manifest)
     outputs: dict[Path, Writer] = {output_manifest(output): json_writer(document)}
     if delivered.writer is not None:
@@ -332,16 +350,16 @@ def _manifest(
 
 def playlist_viewing(playlist: Playlist) -> Viewing | None:
     """The viewing every item is made for, for what shows them all at one visual angle (the
-    xr page): each preset's viewing, or its display's; None (the paper's) where none gives
-    one. Items whose pixels would be seen at different angles are refused."""
+    xr page, a glTF scene): each preset's viewing, or its display's; None (the paper's)
+    where none gives one. Items whose pixels would be seen at different angles are refused."""
     viewings = [with_display(load_preset(item.preset).options).viewing for item in playlist.items]
     first = viewings[0]
     for index, (item, viewing) in enumerate(zip(playlist.items, viewings, strict=True), 1):
         if _pixel_angle(viewing) != _pixel_angle(first):
             message = (
                 f"{playlist.path}: items[{index}]: {item.preset.name} is made to be seen at"
-                f" {_viewing_text(viewing)}, the first item at {_viewing_text(first)}; one"
-                " page shows one visual angle: give presets of the same viewing"
+                f" {_viewing_text(viewing)}, the first item at {_viewing_text(first)}; shown"
+                " together, they need one visual angle: give presets of the same viewing"
             )
             raise InputError(message)
     return first

@@ -18,11 +18,14 @@ def add_playlist(playlist: argparse.ArgumentParser) -> None:
         type=Path,
         required=True,
         metavar="OUT",
-        help="OUT.mp4, OUT.mov, OUT.mkv or FOLDER/frame-%%06d.png, plus the manifest OUT.json",
+        help="OUT.mp4, OUT.mov, OUT.mkv, FOLDER/frame-%%06d.png or OUT.glb (OUT.gltf), plus"
+        " the manifest OUT.json",
     )
+    from afterimage_video.cli.commands.xr import add_xr_distance
     from afterimage_video.output.export.formats import ALL_PROFILES
 
     playlist.add_argument("--profile", choices=ALL_PROFILES, help=PROFILE_HELP)
+    add_xr_distance(playlist.add_argument)
 
 
 def run_playlist(args: argparse.Namespace) -> int:
@@ -41,4 +44,5 @@ def write_playlist(args: argparse.Namespace) -> tuple[str, ...]:
         problem = profile_problem(args.profile, fmt)
         if problem is not None:
             raise InputError(f"--profile: {problem}")
-    return render_playlist(load_playlist(args.playlist), args.output, args.profile)
+    playlist = load_playlist(args.playlist)
+    return render_playlist(playlist, args.output, args.profile, args.xr_distance)

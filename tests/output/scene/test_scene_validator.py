@@ -12,6 +12,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from playlists import write_playlist
 
 from afterimage_video.cli.main import main
 
@@ -55,7 +56,9 @@ def scenes(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
         out = folder / name
         assert main(["render", *WORD, "--bias-seconds", "2", *extra, "-o", str(out)]) == 0
         written.append(out)
-    return written
+    out = folder / "playlist.glb"  # items named item-N/..., a card between them
+    assert main(["playlist", str(write_playlist(folder)), "-o", str(out)]) == 0
+    return [*written, out]
 
 
 def test_the_validator_finds_no_error_warning_or_hint(scenes: list[Path]) -> None:
