@@ -132,6 +132,13 @@ COMMANDS = (
         "add_xr",
         "run_xr",
     ),
+    Command(
+        "jspsych",
+        "a jsPsych study folder: one afterimage trial a sequence (takes what render takes)",
+        "jspsych",
+        "add_jspsych",
+        "run_jspsych",
+    ),
 )
 
 BY_NAME = {command.name: command for command in COMMANDS}
