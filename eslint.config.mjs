@@ -64,6 +64,8 @@ export default [
       "**/node_modules/", ".venv*/", ".tools/", "build/", "videos/",
       // jsPsych's own builds and the plugin's, as vendored (js/plugin-afterimage/build.mjs).
       "afterimage_video/web/jspsych/vendor/", "js/plugin-afterimage/dist/",
+      // three.js as built for the xr page (tools/vendor-three): npm code, not ours to lint.
+      "afterimage_video/web/vendor/",
     ],
   },
   js.configs.recommended,
@@ -135,4 +137,12 @@ export default [
     languageOptions: { ecmaVersion: 2022, sourceType: "module", globals: globals.node },
     rules: BUGS,
   },
+  // Test scripts that run in Chromium, not Node (tests/web/test_scene_in_three.py, the
+  // xr page's test clock).
+  {
+    files: ["tests/web/*.browser.mjs", "tests/web/*.browser.js"],
+    languageOptions: { globals: globals.browser },
+    rules: BUGS,
+  },
+  { files: ["tests/web/*.browser.js"], languageOptions: { sourceType: "script" } },
 ];

@@ -17,9 +17,11 @@
  *       Every image decoded before anything plays, so no onset waits for a decoder; one
  *       that cannot be decoded rejects it, naming the image.
  *
- *   measureRefresh(samples = 40) -> Promise<{period_ms, rate_hz, samples}>
- *       The display's refresh interval over `samples` requestAnimationFrame intervals
- *       (refreshFromStamps of their timestamps).
+ *   measureRefresh(samples = 40, requestFrame = requestAnimationFrame)
+ *           -> Promise<{period_ms, rate_hz, samples}>
+ *       The display's refresh interval over `samples` frame intervals (refreshFromStamps
+ *       of their timestamps). `requestFrame` is where the frames come from: the window's
+ *       by default, an XR session's in a headset (xr.js).
  *
  *   refreshFromStamps(stamps) -> {period_ms, rate_hz, samples}
  *       The refresh interval that animation-frame timestamps show: the slope of the
@@ -45,8 +47,10 @@
  *       stage.close()   removes the canvas and stops following the window (a page that
  *           makes a stage per trial, as the jsPsych plugin does, closes each).
  *
- *   play(stage, plan, images, {period_ms, onOnset}) -> Playback
- *       Plays the frame plan from the next animation frame. Frames are counted, not
+ *   play(stage, plan, images, {period_ms, onOnset, requestFrame}) -> Playback
+ *       Plays the frame plan from the next animation frame (of `requestFrame`, the
+ *       window's by default; any object with show(image) is a stage: the XR page's quads
+ *       are one). Frames are counted, not
  *       timed: every requestAnimationFrame callback is one frame, plus the frames an
  *       interval over 1.5 periods skipped (each such interval is a miss, logged). An
  *       image goes up on the first callback whose frame index reaches its first frame.
@@ -101,7 +105,11 @@
  * @typedef {{ log: Onset[], start_ms: number | null, end_ms: number, frames: number,
  *             period_ms: number, stopped?: boolean }} Played
  * @typedef {{ log: Onset[], done: Promise<Played>, stop: () => void }} Playback
- * @typedef {{ period_ms: number, onOnset?: (entry: Onset) => void }} PlayOptions
+ * @typedef {(callback: (now: DOMHighResTimeStamp) => void) => unknown} RequestFrame
+ *     what gives the frames: the window's requestAnimationFrame, or an XR session's
+ * @typedef {{ show: (image: Picture | Fill) => void }} Shows  what play draws on
+ * @typedef {{ period_ms: number, onOnset?: (entry: Onset) => void,
+ *             requestFrame?: RequestFrame }} PlayOptions
  */
 
 const AfterimageEngine = (function () {
@@ -193,10 +201,12 @@ const AfterimageEngine = (function () {
 
   /**
    * @param {number} [samples]
+   * @param {RequestFrame} [requestFrame]
    * @returns {Promise<Refresh>}
    */
-  function measureRefresh(samples) {
+  function measureRefresh(samples, requestFrame) {
     const wanted = samples || 40;
+    const nextFrame = requestFrame || requestAnimationFrame;
     return new Promise((resolve) => {
       /** @type {number[]} */
       const stamps = [];
@@ -204,12 +214,12 @@ const AfterimageEngine = (function () {
       function tick(now) {
         stamps.push(now);
         if (stamps.length <= wanted) {
-          requestAnimationFrame(tick);
+          nextFrame(tick);
           return;
         }
         resolve(refreshFromStamps(stamps));
       }
-      requestAnimationFrame(tick);
+      nextFrame(tick);
     });
   }
 
@@ -324,7 +334,7 @@ const AfterimageEngine = (function () {
   }
 
   /**
-   * @param {Stage} stage
+   * @param {Shows} stage
    * @param {readonly Planned[]} plan
    * @param {Readonly<Record<string, Picture>>} images
    * @param {PlayOptions} options
@@ -333,6 +343,7 @@ const AfterimageEngine = (function () {
   function play(stage, plan, images, options) {
     const period = options.period_ms;
     const onOnset = options.onOnset || (() => {});
+    const nextFrame = options.requestFrame || requestAnimationFrame;
     const segments = plan.filter((segment) => segment.frames > 0);
     /** @type {Onset[]} */
     const log = [];
@@ -436,10 +447,10 @@ const AfterimageEngine = (function () {
         log.push(entry);
         onOnset(entry);
       }
-      requestAnimationFrame(tick);
+      nextFrame(tick);
     }
 
-    requestAnimationFrame(tick);
+    nextFrame(tick);
     return {
       log,
       done,

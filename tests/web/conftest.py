@@ -11,8 +11,24 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from chromium import CHROMIUM_FLAGS, chromium_executable
 from pages_helpers import OpenPage
-from playwright.sync_api import Browser, Page
+from playwright.sync_api import Browser, Page, Playwright
+
+# WebGL without a GPU: ANGLE on SwiftShader, Chromium's software renderer, which it enables
+# only when asked (the three.js scene and the xr page draw with WebGL); module scripts (three.js
+# as npm ships it) from files.
+WEBGL_FLAGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist"]
+WEBGL_FLAGS += ["--allow-file-access-from-files"]
+
+
+@pytest.fixture(scope="session")
+def gl_browser(playwright: Playwright) -> Iterator[Browser]:
+    """A Chromium that draws WebGL on SwiftShader."""
+    arguments = [*CHROMIUM_FLAGS, *WEBGL_FLAGS]
+    launched = playwright.chromium.launch(executable_path=chromium_executable(), args=arguments)
+    yield launched
+    launched.close()
 
 
 @pytest.fixture
