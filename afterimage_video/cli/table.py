@@ -125,6 +125,14 @@ COMMANDS = (
         "run_page_command",
     ),
     Command(
+        "xr",
+        "one self-contained WebXR page: the sequence head-locked in a headset, the player in"
+        " a plain browser",
+        "xr",
+        "add_xr",
+        "run_xr",
+    ),
+    Command(
         "jspsych",
         "a jsPsych study folder: one afterimage trial a sequence (takes what render takes)",
         "jspsych",

@@ -11,14 +11,21 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from afterimage_video.cli.terminal import say, tell
 from afterimage_video.errors import InputError
 from afterimage_video.program import PROG
 
 # Like every command, these import what they need only when they run (numpy, the pages).
+if TYPE_CHECKING:
+    from afterimage_video.output.pictures.exhibition import Exhibition
+    from afterimage_video.output.timing.timeline import Timing
+    from afterimage_video.rendering.pipeline import Rendered
+    from afterimage_video.rendering.viewing import Viewing
+    from afterimage_video.sequences.playlist import Playlist
 
 PAGE_SUFFIXES = (".html", ".htm")
 
@@ -47,13 +54,23 @@ def add_player(player: argparse.ArgumentParser) -> None:
     from afterimage_video.cli.options.render import add_render_options
 
     add_render_options(player)
-    player.add_argument(
+    add_playlist_option(player)
+    hide_video_options(player)
+
+
+def add_playlist_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
         "--playlist",
         type=Path,
         metavar="SHOW.toml",
         help="the playlist's sequences (playlist command) instead of a preset or targets",
     )
-    for action in player._actions:
+
+
+def hide_video_options(parser: argparse.ArgumentParser) -> None:
+    """A page's parser built by render's: the options only a video file uses are hidden (and
+    refused when given), -o names the page."""
+    for action in parser._actions:
         if action.dest in _VIDEO_ONLY:
             action.help = argparse.SUPPRESS
         elif action.dest == "output":
@@ -181,28 +198,35 @@ def _refuse_video_options(args: argparse.Namespace) -> None:
             raise InputError(message)
 
 
-def run_player(args: argparse.Namespace) -> None:
+@dataclass(frozen=True)
+class PlayerSequence:
+    """A page's sequence: rendered, timed (rests, cards and --duration as the video has
+    them), titled, with the viewing it is shown at and the notes for the user."""
+
+    rendered: Rendered
+    timing: Timing
+    title: str
+    exhibition: Exhibition
+    viewing: Viewing | None
+    notes: tuple[str, ...]
+
+
+def player_sequence(args: argparse.Namespace, output: Path) -> PlayerSequence:
+    """The sequence a page command's options describe (the player's, the xr page's)."""
     from afterimage_video.cli.options.delivery import with_delivery
     from afterimage_video.cli.options.render import combined_options, given_inputs
-    from afterimage_video.output.export.atomic import write_all
     from afterimage_video.output.export.clash import Written, refuse_clashes
     from afterimage_video.output.export.export import sequence_inputs
     from afterimage_video.rendering.pipeline import render
     from afterimage_video.rendering.viewing import viewing_note
     from afterimage_video.sequences.catalogue import find_preset, preset_title
     from afterimage_video.sequences.options import geometry_of, render_settings, video_request
-    from afterimage_video.web.player import player_html
 
     _refuse_video_options(args)
-    output = page_output(args.output)
-    if args.playlist is not None:
-        write_all({output: text_writer(_playlist_page(args, output))})
-        return
     options, notes = combined_options(args)
     if options.loop == 0:
         message = "--loop 0 (forever) is for GIF; give the number of plays, 1..65536"
         raise InputError(message)
-    # Rests, cards and --duration as the video has them.
     request = with_delivery(video_request(options, None, None), args)
     request = replace(request, inputs=given_inputs(args))
     timing = replace(request.timing, plays=options.loop or 1)
@@ -210,25 +234,39 @@ def run_player(args: argparse.Namespace) -> None:
     refuse_clashes([Written("-o", output)], sequence_inputs(settings, request))
     rendered = render(settings)
     title = PROG if args.preset is None else preset_title(find_preset(args.preset))
-    html = player_html(rendered, timing, title, request.exhibition)
-    write_all({output: text_writer(html)})
     notes = (*notes, *rendered.notes)
     if options.viewing is not None:
         notes = (viewing_note(options.viewing, geometry_of(options)), *notes)
-    for note in notes:
+    return PlayerSequence(rendered, timing, title, request.exhibition, options.viewing, notes)
+
+
+def run_player(args: argparse.Namespace) -> None:
+    from afterimage_video.output.export.atomic import write_all
+    from afterimage_video.web.player import player_html, playlist_html
+
+    output = page_output(args.output)
+    if args.playlist is not None:
+        write_all({output: text_writer(playlist_html(playlist_of(args, output)))})
+        return
+    sequence = player_sequence(args, output)
+    html = player_html(sequence.rendered, sequence.timing, sequence.title, sequence.exhibition)
+    write_all({output: text_writer(html)})
+    for note in sequence.notes:
         tell(f"{PROG}: note: {note}")
 
 
-# Besides these, every option the player takes is a render option, which the playlist's
+# Besides these, every option a page takes is a render option, which the playlist's
 # presets set themselves.
-_PLAYLIST_OWN = {"command", "output", "playlist", "allow_outside_paths"}
+_PLAYLIST_OWN = {"command", "output", "playlist", "allow_outside_paths", "xr_distance"}
 
 
-def _playlist_page(args: argparse.Namespace, output: Path) -> str:
+def playlist_of(args: argparse.Namespace, output: Path) -> Playlist:
+    """The playlist of a page command's --playlist, alone: a render option beside it is
+    refused, as is a page that would replace one of the files it reads."""
     from afterimage_video.output.export.clash import Written, refuse_clashes
     from afterimage_video.sequences.playlist import load_playlist, playlist_inputs
-    from afterimage_video.web.player import playlist_html
 
+    _refuse_video_options(args)
     given = [
         name
         for name, value in vars(args).items()
@@ -244,4 +282,4 @@ def _playlist_page(args: argparse.Namespace, output: Path) -> str:
         raise InputError(message)
     playlist = load_playlist(args.playlist)
     refuse_clashes([Written("-o", output)], playlist_inputs(playlist))
-    return playlist_html(playlist)
+    return playlist

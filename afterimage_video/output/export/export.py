@@ -3,8 +3,9 @@
 :func:`export` renders, lays the images out on a timeline and hands every
 output to :func:`afterimage_video.output.export.atomic.write_all`, so a run writes all of
 them or none. The format follows the output's suffix: ``.mp4``, ``.mov``,
-``.mkv``, ``.gif``, a numbered PNG sequence, or ``.json`` for the manifest alone
-(see :mod:`afterimage_video.output.export.formats`).
+``.mkv``, ``.gif``, a numbered PNG sequence, ``.glb`` or ``.gltf`` for a 3D scene
+(:mod:`afterimage_video.output.scene`), or ``.json`` for the manifest alone (see
+:mod:`afterimage_video.output.export.formats`).
 
 The writers know nothing of grids; this module does, and tells them, as
 masks, which pixels are cell centres (whose greys the MP4 keeps within 2/255
@@ -27,6 +28,7 @@ from afterimage_video.output.export.atomic import Writer, check_distinct
 from afterimage_video.output.export.clash import Input, Written, refuse_clashes
 from afterimage_video.output.export.formats import (
     PNG_SEQUENCE,
+    SCENE_FORMATS,
     format_of,
     known_formats,
     size_problem,
@@ -279,6 +281,11 @@ def _sequence(
     if fmt == "gif":
         loop = 0 if request.loop is None else request.loop
         return _gif_sequence(images, timeline, settings, loop)
+    if fmt in SCENE_FORMATS:
+        from afterimage_video.output.scene.writer import scene_sequence
+
+        scene = scene_sequence(fmt, images, timeline, request.viewing, request.xr_distance)
+        return _Sequence(scene.writer, scene.notes, {"plays": timing.plays, **scene.manifest})
     if fmt == "mp4" and request.profile != "hevc":
         mp4 = replace(request.mp4, timecode=_checked_timecode(request.timecode, timeline.fps))
         sequence = _mp4_sequence(output, images, timeline, settings, timing, mp4)
@@ -307,6 +314,10 @@ def _check_request(request: VideoRequest, geometry: Geometry) -> str | None:
         problem = size_problem(fmt, profile, geometry.width, geometry.height)
         if problem is not None:
             raise InputError(problem)
+    if request.xr_distance is not None:
+        from afterimage_video.output.scene.writer import check_distance_use
+
+        check_distance_use(fmt, request.xr_distance)
     if request.sheet is not None:
         from afterimage_video.output.pictures.sheets import check_sheet_path
 
