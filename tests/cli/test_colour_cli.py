@@ -140,6 +140,20 @@ def test_calibrate_channels_writes_a_page_that_tunes_each_primary(
     assert not (tmp_path / "l.html").exists()
 
 
+def test_the_webxr_page_shows_the_colour_images_on_their_mean_colour(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    page = tmp_path / "xr.html"
+    status, _, err = run_main(["xr", "colour-red-word-seen-in-cyan", "-o", page], capsys)
+    assert status == 0, err
+    data = page_data(page)
+    trigger = decoded(data["images"]["trigger-1"]).astype(np.float64)
+    assert len({tuple(p) for p in trigger[::50, ::50].reshape(-1, 3)}) > 2  # the colour trigger
+    mean = [int(np.floor(trigger[..., c].mean() + 0.5)) for c in range(3)]
+    assert data["surround"] == "#" + "".join(f"{v:02x}" for v in mean)
+    assert len(set(mean)) > 1
+
+
 def test_an_experiment_with_a_colour_stimulus_has_its_mean_colour_around(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
