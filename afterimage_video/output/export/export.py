@@ -234,7 +234,12 @@ def _gif_sequence(
     gif = gif_plan(timeline, loop)
     geometry, crosshair = settings.geometry, settings.crosshair
     exact = cell_centre_mask(geometry) | crosshair_mask(geometry, crosshair)
-    fitted, merges = fit_images(images, exact)
+    if settings.colour is None:
+        fitted, merges = fit_images(images, exact)
+    else:  # a colour blur holds tens of thousands of colours: fitted all at once
+        from afterimage_video.output.writers.gifcolour import fit_colour_images
+
+        fitted, merges = fit_colour_images(images, exact)
     notes = (*gif.notes, *(merge_note(name, merge) for name, merge in merges.items()))
     merged = {name: merge.manifest_entry() for name, merge in merges.items()}
     return _Sequence(gif_writer(fitted, gif), notes, {"loop": loop, "palette_merges": merged})
@@ -257,7 +262,7 @@ def _mp4_sequence(
     video = _encoded(output, images, timeline, options, probes)
     manifest: dict[str, Any] = {"plays": timing.plays, "profile": options.profile}
     # The exact profile is lossless (qp 0): a crf there would claim a quality it has not.
-    if options.profile == "browser":
+    if options.profile != "exact":
         manifest |= {"crf": options.crf, "crf_used": video.crfs}
     return _Sequence(mp4_writer(video), video.notes(), manifest)
 
@@ -339,12 +344,12 @@ def _preview_outputs(
         preview_writers,
         timeline_seconds,
     )
-    from afterimage_video.perception.previews import previews, seen_frames
+    from afterimage_video.perception.predicted import predicted_previews, predicted_seen
 
     outputs: dict[Path, Writer] = {}
     timeline = planned.timeline
     if request.preview is not None:
-        images = previews(rendered, timeline_seconds(timeline), viewing=request.viewing)
+        images = predicted_previews(rendered, timeline_seconds(timeline), viewing=request.viewing)
         outputs.update(preview_writers(request.preview, images))
     if request.preview_video is not None:
         geometry = rendered.settings.geometry
@@ -352,7 +357,7 @@ def _preview_outputs(
         screens = on_screen(first_play(timeline, planned.plays), shown)
 
         def frames() -> Iterator[RGB]:
-            return seen_frames(rendered, screens, float(timeline.fps), viewing=request.viewing)
+            return predicted_seen(rendered, screens, float(timeline.fps), viewing=request.viewing)
 
         size = (geometry.width, geometry.height)
         outputs[request.preview_video] = preview_video_writer(frames, size, timeline.fps)
@@ -413,9 +418,10 @@ def export(settings: RenderSettings, request: VideoRequest) -> tuple[str, ...]:
     if request.sheet is not None:
         from afterimage_video.output.pictures.sheets import sheet_writer
         from afterimage_video.output.writers.previews import timeline_seconds
-        from afterimage_video.perception.previews import previews
+        from afterimage_video.perception.predicted import predicted_previews
 
-        predicted = previews(rendered, timeline_seconds(planned.timeline), viewing=request.viewing)
+        seconds = timeline_seconds(planned.timeline)
+        predicted = predicted_previews(rendered, seconds, viewing=request.viewing)
         outputs[request.sheet] = sheet_writer(rendered, request.sheet_crop, predicted)
     outputs.update(_preview_outputs(request, rendered, planned))
     if request.output is not None:
