@@ -20,6 +20,8 @@ Grey: TypeAlias = "np.ndarray[Any, np.dtype[np.uint8]]"
 Mask: TypeAlias = "np.ndarray[Any, np.dtype[np.bool_]]"
 # A whole number for each cell: a target's afterimage ranks, indices into a rule set.
 Grid: TypeAlias = "np.ndarray[Any, np.dtype[np.int64]]"
+# Each channel's ranks of a colour target, channels x rows x columns (shapes/colour.py).
+ColourGrid: TypeAlias = "np.ndarray[Any, np.dtype[np.int64]]"
 # Intensities in 0..1 (0 black, 1 white) for each cell or pixel: what the rule sets give.
 Intensities: TypeAlias = "np.ndarray[Any, np.dtype[np.float64]]"
 # The share of each cell or pixel that a shape's ink covers, 0..1.
@@ -27,4 +29,4 @@ Coverage: TypeAlias = "np.ndarray[Any, np.dtype[np.float64]]"
 # Any other float64 array: distances, weights, sums on the way to one of the above.
 Floats: TypeAlias = "np.ndarray[Any, np.dtype[np.float64]]"
 
-__all__ = ["RGB", "Coverage", "Floats", "Grey", "Grid", "Intensities", "Mask"]
+__all__ = ["RGB", "ColourGrid", "Coverage", "Floats", "Grey", "Grid", "Intensities", "Mask"]

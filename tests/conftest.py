@@ -1,17 +1,17 @@
 from __future__ import annotations
 
-import shutil
 from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import pytest
+from chromium import CHROMIUM_FLAGS, chromium_executable
 from clirun import run_main
 from hypothesis import settings
 from videotools import build_block_font
 
 if TYPE_CHECKING:
-    from playwright.sync_api import Browser
+    from playwright.sync_api import Browser, Playwright
 
 # Property tests have no deadline: on a busy machine (CI, parallel workers) one example
 # can take longer than hypothesis' default 200 ms, which would fail a correct test.
@@ -36,18 +36,19 @@ def block_font(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 @pytest.fixture(scope="session")
-def browser() -> Iterator[Browser]:
-    """Debian's chromium through Playwright, one for the test process: the browser pages'
-    tests (tests/web) and the studio's (tests/studio) share it, since Playwright's sync API
-    runs one instance a thread."""
+def playwright() -> Iterator[Playwright]:
+    """One Playwright for the test process: its sync API runs one instance a thread, and the
+    browser pages' tests (tests/web), the studio's (tests/studio) and the WebGL ones share it."""
     from playwright.sync_api import sync_playwright
 
-    executable = shutil.which("chromium")
-    if executable is None:
-        pytest.fail("the browser tests need Debian's chromium: apt-get install chromium")
-    with sync_playwright() as playwright:
-        # No traffic but the tests' own: no background requests to anyone's servers.
-        arguments = ["--no-sandbox", "--disable-gpu", "--disable-background-networking"]
-        launched = playwright.chromium.launch(executable_path=executable, args=arguments)
-        yield launched
-        launched.close()
+    with sync_playwright() as running:
+        yield running
+
+
+@pytest.fixture(scope="session")
+def browser(playwright: Playwright) -> Iterator[Browser]:
+    """Debian's chromium through Playwright, one for the test process."""
+    arguments = [*CHROMIUM_FLAGS, "--disable-gpu"]
+    launched = playwright.chromium.launch(executable_path=chromium_executable(), args=arguments)
+    yield launched
+    launched.close()

@@ -124,6 +124,21 @@ COMMANDS = (
         "add_experiment",
         "run_page_command",
     ),
+    Command(
+        "xr",
+        "one self-contained WebXR page: the sequence head-locked in a headset, the player in"
+        " a plain browser",
+        "xr",
+        "add_xr",
+        "run_xr",
+    ),
+    Command(
+        "jspsych",
+        "a jsPsych study folder: one afterimage trial a sequence (takes what render takes)",
+        "jspsych",
+        "add_jspsych",
+        "run_jspsych",
+    ),
 )
 
 BY_NAME = {command.name: command for command in COMMANDS}

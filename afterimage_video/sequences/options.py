@@ -18,7 +18,12 @@ from afterimage_video import limits
 from afterimage_video.errors import InputError
 from afterimage_video.grid import Geometry, size_problem, square_problem
 from afterimage_video.limits import seconds_text, total_text
-from afterimage_video.output.export.formats import CRF_PROFILES, default_profile, profile_problem
+from afterimage_video.output.export.formats import (
+    CRF_PROFILES,
+    SCENE_FORMATS,
+    default_profile,
+    profile_problem,
+)
 from afterimage_video.output.export.mp4_options import DEFAULT_CRF, Mp4Options
 from afterimage_video.output.export.mp4_options import PROFILES as MP4_PROFILES
 from afterimage_video.output.export.request import VideoRequest
@@ -71,6 +76,11 @@ class SequenceOptions:
     loop: int | None = None
     viewing: Viewing | None = None  # scales the defaults of size, square, blur and crosshair
     display: DisplayProfile | None = None  # its viewing, unless given, and its tuned rule sets
+    # Colour (sequences/colour.py): the basis, a rule set per channel, the target colours.
+    channels: str | None = None
+    channel_rules: tuple[RuleSet, RuleSet, RuleSet] | None = None
+    text_colour: str | None = None
+    background_colour: str | None = None
 
 
 def with_display(options: SequenceOptions) -> SequenceOptions:
@@ -79,12 +89,13 @@ def with_display(options: SequenceOptions) -> SequenceOptions:
     display = options.display
     if display is None:
         return options
-    from afterimage_video.sequences.displays import display_rules  # a display named only
+    from afterimage_video.sequences.displays import display_channel_rules, display_rules
 
     return replace(
         options,
         viewing=options.viewing or display.viewing,
         rules=display_rules(options.rules, display),
+        channel_rules=display_channel_rules(options.channel_rules, display),
     )
 
 
@@ -172,6 +183,12 @@ def _check_quality(options: SequenceOptions, fmt: str, sources: Sources) -> None
         raise InputError(message)
     if fmt == "gif" and options.crf is not None:
         message = f"{sources('crf')}: crf is for MP4 output; this writes a GIF, exact by itself"
+        raise InputError(message)
+    if fmt in SCENE_FORMATS and options.crf is not None:
+        message = (
+            f"{sources('crf')}: crf is for MP4 output; this writes a glTF scene, whose textures"
+            " are the stills' own PNGs"
+        )
         raise InputError(message)
     if fmt not in ("gif", "json") and options.profile is not None:
         problem = profile_problem(options.profile, fmt)
@@ -263,8 +280,9 @@ def _check_timing(options: SequenceOptions, triggers: int, fmt: str, sources: So
     plays = 1
     if fmt != "gif":
         if options.loop == 0:
+            what = "a glTF scene's animation" if fmt in SCENE_FORMATS else "an MP4"
             message = (
-                f"{sources('loop')}: an MP4 cannot loop forever by itself: give the number"
+                f"{sources('loop')}: {what} cannot loop forever by itself: give the number"
                 f" of times to play it, 1..{limits.MAX_PLAYS} (0, forever, is for GIF)"
             )
             raise InputError(message)
@@ -300,7 +318,19 @@ def render_settings(options: SequenceOptions) -> RenderSettings:
         raise InputError(message)
     geometry = geometry_of(options)
     width, height = geometry.size
+    from afterimage_video.sequences.colour import channel_settings
+
+    colour, colours = channel_settings(
+        options.channels,
+        options.rules,
+        options.channel_rules,
+        options.text_colour,
+        options.background_colour,
+        BUILTIN_RULE_SETS["f6"],
+    )
     return RenderSettings(
+        colour=colour,
+        target_colours=colours,
         targets=options.targets,
         rules=options.rules or BUILTIN_RULE_SETS["f6"],
         seed=DEFAULT_SEED if options.seed is None else options.seed,

@@ -13,11 +13,11 @@ A playlist is a TOML file::
 
 Top-level keys (`rest_seconds`, `rest_level`, `card`, `card_seconds`) are the
 defaults of every item; an item can set its own, and `plays`. All items must
-share one image size; the file's frame rate is the playlist's `fps`, or the
-first item's. Each item is rendered as its preset says, its images named
-``item-N/bias`` and so on, and the items' timelines are laid end to end, so
-the distinct images of all items are coded once each, whatever the plays.
-The manifest lists every item with its ``first_frame`` and ``frame_count``.
+share one image size (and, for a glTF scene, one visual angle); the file's frame
+rate is the playlist's `fps`, or the first item's. Each item is rendered as its
+preset says, its images named ``item-N/bias`` and so on, and the items' timelines
+are laid end to end, so the distinct images of all items are coded once each,
+whatever the plays. The manifest lists every item with its ``first_frame`` and ``frame_count``.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ from afterimage_video.errors import InputError
 from afterimage_video.limits import MAX_TOTAL_SECONDS, total_text
 from afterimage_video.output.export.atomic import Writer
 from afterimage_video.output.export.clash import Input, refuse_clashes
-from afterimage_video.output.export.delivery import any_format_sequence
+from afterimage_video.output.export.delivery import Delivered, any_format_sequence
 from afterimage_video.output.export.export import (
     cell_centre_mask,
     crosshair_mask,
@@ -40,6 +40,7 @@ from afterimage_video.output.export.export import (
     output_manifest,
     written_outputs,
 )
+from afterimage_video.output.export.formats import SCENE_FORMATS
 from afterimage_video.output.export.request import VideoRequest
 from afterimage_video.output.pictures.exhibition import (
     DEFAULT_CARD_SECONDS,
@@ -53,8 +54,9 @@ from afterimage_video.output.writers.manifest import json_writer
 from afterimage_video.output.writers.pngseq import write_staged
 from afterimage_video.program import package_version
 from afterimage_video.rendering.pipeline import RenderSettings, render
+from afterimage_video.rendering.viewing import PAPER_DISTANCE_CM, PAPER_DPI, Viewing
 from afterimage_video.sequences.catalogue import find_preset
-from afterimage_video.sequences.options import render_settings, video_request
+from afterimage_video.sequences.options import render_settings, video_request, with_display
 from afterimage_video.sequences.presets import load_preset, preset_inputs
 from afterimage_video.sourcefile import read_toml, stands_at
 
@@ -243,12 +245,23 @@ def playlist_inputs(playlist: Playlist) -> list[Input]:
     return inputs
 
 
-def render_playlist(playlist: Playlist, output: Path, profile: str | None) -> tuple[str, ...]:
-    """Render every item and write them as one file (and its manifest); all or nothing."""
+def render_playlist(
+    playlist: Playlist, output: Path, profile: str | None, xr_distance: Fraction | None = None
+) -> tuple[str, ...]:
+    """Render every item and write them as one file (and its manifest); all or nothing. A
+    glTF scene's quads are `xr_distance` metres away (None: 1 m)."""
+    from afterimage_video.output.scene.writer import check_distance_use
+
     fmt = output_format(output)
-    if fmt not in VIDEO_FORMATS:
-        message = f"{output}: a playlist is written as .mp4, .mov, .mkv or a PNG sequence"
+    if fmt not in VIDEO_FORMATS + SCENE_FORMATS:
+        message = (
+            f"{output}: a playlist is written as .mp4, .mov, .mkv, a PNG sequence or a glTF"
+            " scene (.glb, .gltf)"
+        )
         raise InputError(message)
+    check_distance_use(fmt, xr_distance)
+    # Before any work: the items' one visual angle, which the scene's quads keep.
+    viewing = playlist_viewing(playlist) if fmt in SCENE_FORMATS else None
     refuse_clashes(written_outputs(VideoRequest(output=output), 0, fmt), playlist_inputs(playlist))
     images: dict[str, RGB] = {}
     segments: list[Segment] = []
@@ -288,7 +301,13 @@ def render_playlist(playlist: Playlist, output: Path, profile: str | None) -> tu
         )
         raise InputError(message)
     request = replace(first_request, output=output, profile=profile)
-    delivered = any_format_sequence(output, fmt, images, timeline, request, probes)
+    if fmt in SCENE_FORMATS:
+        from afterimage_video.output.scene.writer import scene_sequence
+
+        scene = scene_sequence(fmt, images, timeline, viewing, xr_distance)
+        delivered = Delivered(scene.writer, scene.notes, scene.manifest)
+    else:
+        delivered = any_format_sequence(output, fmt, images, timeline, request, probes)
     document = _manifest(playlist, timeline, entries, fmt, delivered.manifest)
     outputs: dict[Path, Writer] = {output_manifest(output): json_writer(document)}
     if delivered.writer is not None:
@@ -325,3 +344,31 @@ def _manifest(
             for s in timeline.segments
         ],
     }
+
+
+def playlist_viewing(playlist: Playlist) -> Viewing | None:
+    """The viewing every item is made for, for what shows them all at one visual angle (the
+    xr page, a glTF scene): each preset's viewing, or its display's; None (the paper's)
+    where none gives one. Items whose pixels would be seen at different angles are refused."""
+    viewings = [with_display(load_preset(item.preset).options).viewing for item in playlist.items]
+    first = viewings[0]
+    for index, (item, viewing) in enumerate(zip(playlist.items, viewings, strict=True), 1):
+        if _pixel_angle(viewing) != _pixel_angle(first):
+            message = (
+                f"{playlist.path}: items[{index}]: {item.preset.name} is made to be seen at"
+                f" {_viewing_text(viewing)}, the first item at {_viewing_text(first)}; shown"
+                " together, they need one visual angle: give presets of the same viewing"
+            )
+            raise InputError(message)
+    return first
+
+
+def _pixel_angle(viewing: Viewing | None) -> Fraction:
+    """What a pixel's visual angle goes by: dots per inch times distance (98@60 = 196@30)."""
+    if viewing is None:
+        return Fraction(PAPER_DPI) * Fraction(PAPER_DISTANCE_CM)
+    return viewing.dpi * viewing.distance_cm
+
+
+def _viewing_text(viewing: Viewing | None) -> str:
+    return "the paper's 98@60" if viewing is None else viewing.text

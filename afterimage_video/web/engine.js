@@ -17,9 +17,20 @@
  *       Every image decoded before anything plays, so no onset waits for a decoder; one
  *       that cannot be decoded rejects it, naming the image.
  *
- *   measureRefresh(samples = 40) -> Promise<{period_ms, rate_hz, samples}>
- *       The display's refresh interval: the median of `samples` requestAnimationFrame
- *       intervals (a median, so that a frame missed while measuring does not count).
+ *   measureRefresh(samples = 40, requestFrame = requestAnimationFrame)
+ *           -> Promise<{period_ms, rate_hz, samples}>
+ *       The display's refresh interval over `samples` frame intervals (refreshFromStamps
+ *       of their timestamps). `requestFrame` is where the frames come from: the window's
+ *       by default, an XR session's in a headset (xr.js).
+ *
+ *   refreshFromStamps(stamps) -> {period_ms, rate_hz, samples}
+ *       The refresh interval that animation-frame timestamps show: the slope of the
+ *       least-squares line through (frame, timestamp), every interval counted as the
+ *       whole number of typical (median) intervals nearest it, so that a frame missed
+ *       while measuring counts as the frames it skipped. Not the median interval itself:
+ *       browsers coarsen timestamps (Chromium to 0.1 ms, others to 1 ms), and at 144 Hz
+ *       a median of 6.9 or 7.0 ms is 144.9 or 142.9 Hz; the line over 40 frames is
+ *       within a few hundredths of a hertz.
  *
  *   framePlan(segments, period_ms) -> [{image, seconds, first_frame, frames}]
  *       Segments to display frames by the videos' rule: frameplan.js's, passed on.
@@ -33,9 +44,13 @@
  *           a pinch zoom, a canvas that does not land on whole device pixels).
  *       stage.show(image)   draws an image element or a {fill} at once.
  *       stage.onfit = fit => ...   called after every re-layout.
+ *       stage.close()   removes the canvas and stops following the window (a page that
+ *           makes a stage per trial, as the jsPsych plugin does, closes each).
  *
- *   play(stage, plan, images, {period_ms, onOnset}) -> Playback
- *       Plays the frame plan from the next animation frame. Frames are counted, not
+ *   play(stage, plan, images, {period_ms, onOnset, requestFrame}) -> Playback
+ *       Plays the frame plan from the next animation frame (of `requestFrame`, the
+ *       window's by default; any object with show(image) is a stage: the XR page's quads
+ *       are one). Frames are counted, not
  *       timed: every requestAnimationFrame callback is one frame, plus the frames an
  *       interval over 1.5 periods skipped (each such interval is a miss, logged). An
  *       image goes up on the first callback whose frame index reaches its first frame.
@@ -90,7 +105,11 @@
  * @typedef {{ log: Onset[], start_ms: number | null, end_ms: number, frames: number,
  *             period_ms: number, stopped?: boolean }} Played
  * @typedef {{ log: Onset[], done: Promise<Played>, stop: () => void }} Playback
- * @typedef {{ period_ms: number, onOnset?: (entry: Onset) => void }} PlayOptions
+ * @typedef {(callback: (now: DOMHighResTimeStamp) => void) => unknown} RequestFrame
+ *     what gives the frames: the window's requestAnimationFrame, or an XR session's
+ * @typedef {{ show: (image: Picture | Fill) => void }} Shows  what play draws on
+ * @typedef {{ period_ms: number, onOnset?: (entry: Onset) => void,
+ *             requestFrame?: RequestFrame }} PlayOptions
  */
 
 const AfterimageEngine = (function () {
@@ -154,11 +173,40 @@ const AfterimageEngine = (function () {
   }
 
   /**
+   * @param {readonly number[]} stamps  two or more, in order
+   * @returns {Refresh}
+   */
+  function refreshFromStamps(stamps) {
+    const intervals = stamps.slice(1).map((t, i) => t - stamps[i]);
+    if (!intervals.length) throw new RangeError("a refresh needs two frames' timestamps or more");
+    const typical = median(intervals);
+    if (!(typical > 0)) throw new RangeError("the frames' timestamps do not advance");
+    /** @type {number[]} */
+    const frames = [0];
+    for (const interval of intervals) {
+      frames.push(frames[frames.length - 1] + Math.max(1, Math.round(interval / typical)));
+    }
+    // Least squares of timestamp on frame, about the means (no large sums to cancel).
+    const meanFrame = frames.reduce((sum, f) => sum + f, 0) / frames.length;
+    const meanStamp = stamps.reduce((sum, t) => sum + t, 0) / stamps.length;
+    let across = 0;
+    let spread = 0;
+    frames.forEach((f, i) => {
+      across += (f - meanFrame) * (stamps[i] - meanStamp);
+      spread += (f - meanFrame) ** 2;
+    });
+    const period = across / spread;
+    return { period_ms: period, rate_hz: 1000 / period, samples: intervals.length };
+  }
+
+  /**
    * @param {number} [samples]
+   * @param {RequestFrame} [requestFrame]
    * @returns {Promise<Refresh>}
    */
-  function measureRefresh(samples) {
+  function measureRefresh(samples, requestFrame) {
     const wanted = samples || 40;
+    const nextFrame = requestFrame || requestAnimationFrame;
     return new Promise((resolve) => {
       /** @type {number[]} */
       const stamps = [];
@@ -166,14 +214,12 @@ const AfterimageEngine = (function () {
       function tick(now) {
         stamps.push(now);
         if (stamps.length <= wanted) {
-          requestAnimationFrame(tick);
+          nextFrame(tick);
           return;
         }
-        const intervals = stamps.slice(1).map((t, i) => t - stamps[i]);
-        const period = median(intervals);
-        resolve({ period_ms: period, rate_hz: 1000 / period, samples: intervals.length });
+        resolve(refreshFromStamps(stamps));
       }
-      requestAnimationFrame(tick);
+      nextFrame(tick);
     });
   }
 
@@ -205,12 +251,19 @@ const AfterimageEngine = (function () {
       this.context.fillRect(0, 0, this.width, this.height);
       /** @type {Fit} */
       this.lastFit = this.layout();
-      const relayout = () => {
+      this.relayout = () => {
         const fit = this.layout();
         if (this.onfit) this.onfit(fit);
       };
-      window.addEventListener("resize", relayout);
-      if (window.visualViewport) window.visualViewport.addEventListener("resize", relayout);
+      window.addEventListener("resize", this.relayout);
+      if (window.visualViewport) window.visualViewport.addEventListener("resize", this.relayout);
+    }
+
+    close() {
+      window.removeEventListener("resize", this.relayout);
+      if (window.visualViewport) window.visualViewport.removeEventListener("resize", this.relayout);
+      this.onfit = null;
+      this.canvas.remove();
     }
 
     /** Centres the canvas on whole device pixels; returns (and keeps) its fit. */
@@ -281,7 +334,7 @@ const AfterimageEngine = (function () {
   }
 
   /**
-   * @param {Stage} stage
+   * @param {Shows} stage
    * @param {readonly Planned[]} plan
    * @param {Readonly<Record<string, Picture>>} images
    * @param {PlayOptions} options
@@ -290,6 +343,7 @@ const AfterimageEngine = (function () {
   function play(stage, plan, images, options) {
     const period = options.period_ms;
     const onOnset = options.onOnset || (() => {});
+    const nextFrame = options.requestFrame || requestAnimationFrame;
     const segments = plan.filter((segment) => segment.frames > 0);
     /** @type {Onset[]} */
     const log = [];
@@ -393,10 +447,10 @@ const AfterimageEngine = (function () {
         log.push(entry);
         onOnset(entry);
       }
-      requestAnimationFrame(tick);
+      nextFrame(tick);
     }
 
-    requestAnimationFrame(tick);
+    nextFrame(tick);
     return {
       log,
       done,
@@ -512,6 +566,7 @@ const AfterimageEngine = (function () {
     byId,
     loadImages,
     measureRefresh,
+    refreshFromStamps,
     framePlan,
     Stage,
     play,

@@ -24,7 +24,8 @@ from afterimage_video.arrays import RGB
 from afterimage_video.output.writers.stills import png_bytes
 
 _STYLE = re.compile(r'<link rel="stylesheet" href="([\w.-]+)" />')
-_SCRIPT = re.compile(r'<script src="([\w.-]+)"></script>')
+# A script may be in a folder of its own (vendor/three.min.js: npm code, built, not ours).
+_SCRIPT = re.compile(r'<script src="((?:[\w-]+/)?[\w.-]+)"></script>')
 _DATA = '<script type="application/json" id="afterimage-data">{}</script>'
 
 
@@ -64,6 +65,14 @@ def png_data_uri(image: RGB) -> str:
     """An 8-bit RGB image as a PNG data URI, the bytes of the stills, which a browser
     takes as sRGB and draws unchanged."""
     return "data:image/png;base64," + base64.b64encode(png_bytes(image)).decode("ascii")
+
+
+def colour_hex(*images: RGB) -> str:
+    """The mean colour of images, channel by channel, as a CSS colour: a colour sequence's
+    surround, for each cone class's mean adaptation is its own channel's mean."""
+    means = np.mean([np.asarray(image, dtype=np.float64).mean(axis=(0, 1)) for image in images], 0)
+    red, green, blue = (int(np.floor(value + 0.5)) for value in means)
+    return f"#{red:02x}{green:02x}{blue:02x}"
 
 
 def grey_hex(*images: RGB) -> str:

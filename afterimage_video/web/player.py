@@ -20,7 +20,7 @@ from afterimage_video.output.timing.shown import item_name, sequence_images, tri
 from afterimage_video.output.timing.timeline import Timing, played
 from afterimage_video.rendering.pipeline import Rendered
 from afterimage_video.sequences.playlist import Playlist, item_sequence
-from afterimage_video.web.page import grey_hex, page_html, png_data_uri
+from afterimage_video.web.page import colour_hex, grey_hex, page_html, png_data_uri
 
 
 @dataclass(frozen=True)
@@ -69,12 +69,20 @@ def player_html(
     shown = tuple(segment.image for segment in segments)
     images = sequence_images(rendered, shown, exhibition or Exhibition())
     surround = grey_hex(rendered.trigger_images[-1])
+    if rendered.settings.colour is not None:
+        surround = colour_hex(rendered.trigger_images[-1])
     return page_html("player.html", player_data(title, images, segments, surround))
 
 
 def playlist_html(playlist: Playlist) -> str:
     """The page for a playlist: every item's sequence with its plays, card and rest, one
     after another, as the playlist's video has them; one image size for all."""
+    return page_html("player.html", playlist_data(playlist))
+
+
+def playlist_data(playlist: Playlist) -> dict[str, Any]:
+    """What the page of a playlist reads (player_data): every item's images, named
+    item-N/..., and segments in turn."""
     images: dict[str, RGB] = {}
     segments: list[Shown] = []
     last_triggers = []
@@ -95,4 +103,4 @@ def playlist_html(playlist: Playlist) -> str:
         last_triggers.append(last)
         images |= sequence.images
     surround = grey_hex(*last_triggers)
-    return page_html("player.html", player_data(playlist.title, images, segments, surround))
+    return player_data(playlist.title, images, segments, surround)

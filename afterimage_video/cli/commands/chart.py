@@ -12,6 +12,7 @@ MOV_TAGS = "BT.709 primaries, matrix and transfer"  # QuickTime and ProRes have 
 CODECS = {
     "browser": "H.264 High 4:2:0 8-bit, limited range",
     "exact": "H.264 lossless RGB",
+    "browser-444": "H.264 High 4:4:4 8-bit, limited range",
     "hevc": "H.265 Main 4:2:0 8-bit, limited range, hvc1",
     "prores": "ProRes 422 HQ 10-bit, limited range",
     "prores-4444": "ProRes 4444 10-bit, limited range",
@@ -79,7 +80,7 @@ def write_chart(args: argparse.Namespace) -> tuple[str, ...]:
         raise InputError(message)
     output: Path = args.output
     fmt = "png" if output.suffix.lower() == ".png" and "%" not in output.name else format_of(output)
-    if fmt in (None, "gif", "json"):
+    if fmt in (None, "gif", "json", "glb", "gltf"):
         message = f"{output}: a chart is written as .png, .mp4, .mov, .mkv or a PNG sequence"
         raise InputError(message)
     if args.profile is not None:

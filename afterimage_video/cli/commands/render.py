@@ -21,7 +21,10 @@ NOTHING_TO_DO = (
 
 
 def add_render(render: argparse.ArgumentParser) -> None:
+    from afterimage_video.cli.commands.xr import add_xr_distance
+
     add_render_options(render)
+    add_xr_distance(render.add_argument)
 
 
 def run_render(args: argparse.Namespace) -> int:
@@ -48,7 +51,7 @@ def run_render(args: argparse.Namespace) -> int:
         viewing=options.viewing,
         inputs=given_inputs(args),
     )
-    request = with_delivery(request, args)
+    request = replace(with_delivery(request, args), xr_distance=args.xr_distance)
     settings = replace(render_settings(options), ignore_naive_model=args.ignore_naive_model)
     with progress_on(sys.stderr) as progress:
         notes = (*unused, *export(settings, replace(request, progress=progress)))
@@ -57,7 +60,8 @@ def run_render(args: argparse.Namespace) -> int:
     if options.display is not None:
         from afterimage_video.sequences.displays import display_note
 
-        notes = (display_note(options.rules, options.display), *notes)
+        note = display_note(options.rules, options.display, options.channel_rules)
+        notes = (note, *notes)
     for note in notes:
         tell(f"{PROG}: note: {note}")
     if args.audit:

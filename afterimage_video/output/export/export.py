@@ -3,8 +3,9 @@
 :func:`export` renders, lays the images out on a timeline and hands every
 output to :func:`afterimage_video.output.export.atomic.write_all`, so a run writes all of
 them or none. The format follows the output's suffix: ``.mp4``, ``.mov``,
-``.mkv``, ``.gif``, a numbered PNG sequence, or ``.json`` for the manifest alone
-(see :mod:`afterimage_video.output.export.formats`).
+``.mkv``, ``.gif``, a numbered PNG sequence, ``.glb`` or ``.gltf`` for a 3D scene
+(:mod:`afterimage_video.output.scene`), or ``.json`` for the manifest alone (see
+:mod:`afterimage_video.output.export.formats`).
 
 The writers know nothing of grids; this module does, and tells them, as
 masks, which pixels are cell centres (whose greys the MP4 keeps within 2/255
@@ -28,6 +29,7 @@ from afterimage_video.output.export.atomic import Writer, check_distinct
 from afterimage_video.output.export.clash import Input, Written, refuse_clashes
 from afterimage_video.output.export.formats import (
     PNG_SEQUENCE,
+    SCENE_FORMATS,
     format_of,
     known_formats,
     size_problem,
@@ -230,7 +232,12 @@ def _gif_sequence(
     gif = gif_plan(timeline, loop)
     geometry, crosshair = settings.geometry, settings.crosshair
     exact = cell_centre_mask(geometry) | crosshair_mask(geometry, crosshair)
-    fitted, merges = fit_images(images, exact)
+    if settings.colour is None:
+        fitted, merges = fit_images(images, exact)
+    else:  # a colour blur holds tens of thousands of colours: fitted all at once
+        from afterimage_video.output.writers.gifcolour import fit_colour_images
+
+        fitted, merges = fit_colour_images(images, exact)
     notes = (*gif.notes, *(merge_note(name, merge) for name, merge in merges.items()))
     merged = {name: merge.manifest_entry() for name, merge in merges.items()}
     return _Sequence(gif_writer(fitted, gif), notes, {"loop": loop, "palette_merges": merged})
@@ -253,7 +260,7 @@ def _mp4_sequence(
     video = _encoded(output, images, timeline, options, probes)
     manifest: dict[str, Any] = {"plays": timing.plays, "profile": options.profile}
     # The exact profile is lossless (qp 0): a crf there would claim a quality it has not.
-    if options.profile == "browser":
+    if options.profile != "exact":
         manifest |= {"crf": options.crf, "crf_used": video.crfs}
     return _Sequence(mp4_writer(video), video.notes(), manifest)
 
@@ -272,6 +279,11 @@ def _sequence(
     if fmt == "gif":
         loop = 0 if request.loop is None else request.loop
         return _gif_sequence(images, timeline, settings, loop)
+    if fmt in SCENE_FORMATS:
+        from afterimage_video.output.scene.writer import scene_sequence
+
+        scene = scene_sequence(fmt, images, timeline, request.viewing, request.xr_distance)
+        return _Sequence(scene.writer, scene.notes, {"plays": timing.plays, **scene.manifest})
     if fmt == "mp4" and request.profile != "hevc":
         mp4 = replace(request.mp4, timecode=_checked_timecode(request.timecode, timeline.fps))
         sequence = _mp4_sequence(output, images, timeline, settings, timing, mp4)
@@ -300,6 +312,10 @@ def _check_request(request: VideoRequest, geometry: Geometry) -> str | None:
         problem = size_problem(fmt, profile, geometry.width, geometry.height)
         if problem is not None:
             raise InputError(problem)
+    if request.xr_distance is not None:
+        from afterimage_video.output.scene.writer import check_distance_use
+
+        check_distance_use(fmt, request.xr_distance)
     if request.sheet is not None:
         from afterimage_video.output.pictures.sheets import check_sheet_path
 
@@ -326,12 +342,12 @@ def _preview_outputs(
         preview_writers,
         timeline_seconds,
     )
-    from afterimage_video.perception.previews import previews, seen_frames
+    from afterimage_video.perception.predicted import predicted_previews, predicted_seen
 
     outputs: dict[Path, Writer] = {}
     timeline = planned.timeline
     if request.preview is not None:
-        images = previews(rendered, timeline_seconds(timeline), viewing=request.viewing)
+        images = predicted_previews(rendered, timeline_seconds(timeline), viewing=request.viewing)
         outputs.update(preview_writers(request.preview, images))
     if request.preview_video is not None:
         geometry = rendered.settings.geometry
@@ -339,7 +355,7 @@ def _preview_outputs(
         screens = on_screen(first_play(timeline, planned.plays), shown)
 
         def frames() -> Iterator[RGB]:
-            return seen_frames(rendered, screens, float(timeline.fps), viewing=request.viewing)
+            return predicted_seen(rendered, screens, float(timeline.fps), viewing=request.viewing)
 
         size = (geometry.width, geometry.height)
         outputs[request.preview_video] = preview_video_writer(frames, size, timeline.fps)
@@ -400,9 +416,10 @@ def export(settings: RenderSettings, request: VideoRequest) -> tuple[str, ...]:
     if request.sheet is not None:
         from afterimage_video.output.pictures.sheets import sheet_writer
         from afterimage_video.output.writers.previews import timeline_seconds
-        from afterimage_video.perception.previews import previews
+        from afterimage_video.perception.predicted import predicted_previews
 
-        predicted = previews(rendered, timeline_seconds(planned.timeline), viewing=request.viewing)
+        seconds = timeline_seconds(planned.timeline)
+        predicted = predicted_previews(rendered, seconds, viewing=request.viewing)
         outputs[request.sheet] = sheet_writer(rendered, request.sheet_crop, predicted)
     outputs.update(_preview_outputs(request, rendered, planned))
     if request.output is not None:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
@@ -41,3 +42,4 @@ class VideoRequest:
     # The files the caller read for this run (a preset, a rule-set or display file); the
     # targets' own files the request finds itself. No output may replace one.
     inputs: tuple[Input, ...] = ()
+    xr_distance: Fraction | None = None  # a glTF scene's quads, metres away; None: 1 m

@@ -31,6 +31,7 @@ from afterimage_video.grid import Geometry
 from afterimage_video.output.codec import h264, nal, still, yuv
 from afterimage_video.output.codec.still import chunk_lengths
 from afterimage_video.output.export.mp4_options import Mp4Options
+from afterimage_video.output.export.mp4_probes import crf_steps
 from afterimage_video.output.timing.timeline import Timing, plan
 from afterimage_video.output.writers import mp4
 from afterimage_video.output.writers.mp4 import write_mp4
@@ -273,9 +274,9 @@ def test_yuv_conversion_is_bt709_limited_range() -> None:
 
 
 def test_crf_steps_go_down_to_the_browser_profiles_lowest() -> None:
-    assert mp4.crf_steps(18) == (18, 16, 14, 12, 10, 8, 6, 4, 2, 1)
-    assert mp4.crf_steps(2.5) == (2.5, 1)
-    assert mp4.crf_steps(1) == (1,)
+    assert crf_steps(18) == (18, 16, 14, 12, 10, 8, 6, 4, 2, 1)
+    assert crf_steps(2.5) == (2.5, 1)
+    assert crf_steps(1) == (1,)
 
 
 def test_a_crf_below_1_is_refused_by_the_browser_profile_only() -> None:
