@@ -11,7 +11,8 @@
 # Run by hand: bash tools/frame_identity.sh [BASE [NEW]]
 #   BASE: default 408da8f, main just before the output/ split (the split's first parent)
 #   NEW:  default HEAD
-# Prints one line a file and ends with status 1 if any file differs or is missing.
+# Prints one line a file and ends with status 1 if any file BASE makes differs in NEW or is
+# missing there; a file only NEW makes (a preset added since) is named, and not compared.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 REPO=$PWD
@@ -70,6 +71,8 @@ install "$NEW" new
 make_videos base 2>"$WORK/base/stderr" || { cat "$WORK/base/stderr"; exit 1; }
 make_videos new 2>"$WORK/new/stderr" || { cat "$WORK/new/stderr"; exit 1; }
 
+videos() { find . -type f \( -name '*.mp4' -o -name '*.mov' -o -name '*.mkv' -o -name '*.gif' \) |
+    sed 's|^\./||' | sort; }
 framemd5() { "$FFMPEG" -nostdin -v error -i "$1" -map 0:v -f framemd5 - | grep -v '^#'; }
 
 differ=0
@@ -91,13 +94,14 @@ while IFS= read -r file; do
         echo "DIFFERS  $file ($frames frames before, $(wc -l <"$WORK/b.md5") after)"
         differ=1
     fi
-done < <(find . -type f \( -name '*.mp4' -o -name '*.mov' -o -name '*.mkv' -o -name '*.gif' \) |
-    sed 's|^\./||' | sort)
-extra=$(cd "$WORK/new/out" && find . -type f \( -name '*.mp4' -o -name '*.mov' -o -name '*.mkv' \
-    -o -name '*.gif' \) | wc -l)
-echo "$count files from $BASE ($(git -C "$REPO" rev-parse --short "$BASE")), $extra from" \
+done < <(videos)
+# What only NEW makes (a preset added since BASE) has nothing to be compared with: named.
+added=$(cd "$WORK/new/out" && videos | while IFS= read -r file; do
+    [ -e "$WORK/base/out/$file" ] || echo "$file"
+done)
+for file in $added; do echo "new      $file (not made by $BASE)"; done
+echo "$count files from $BASE ($(git -C "$REPO" rev-parse --short "$BASE")) compared with" \
     "$NEW ($(git -C "$REPO" rev-parse --short "$NEW")), decoded by $("$FFMPEG" -version |
-        head -1)"
-[ "$extra" -eq "$count" ] || differ=1
+        head -1 | cut -d' ' -f1-3)"
 if [ "$differ" -eq 0 ]; then echo "every file decodes frame-identical"; else echo "FILES DIFFER"; fi
 exit "$differ"
