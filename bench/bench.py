@@ -16,7 +16,7 @@ the second is the better measure where the machine's speed drifts. Measured:
 - `render` of a 3840 x 2160 60 fps sequence of 25 s, by both, and of a
   10-minute loop (the sequence 24 times);
 - `presets export` of the shipped presets, 2 jobs, by both (each its own
-  presets);
+  presets, those that both ship);
 - the standard sequence as a GIF, against Pillow writing the two stills as a
   GIF of two frames;
 - the start-up of --help, --version, rules list and presets list;
@@ -180,6 +180,12 @@ def run_bench(work: Path, args: argparse.Namespace) -> None:
     concat += ["-i", str(concat_list(stills)), "-vf", "fps=30", "-t", "25"]
     concat += ["-c:v", "libx264", "-preset", "medium", "-crf", "18", "-pix_fmt", "yuv420p"]
     old_presets = sorted(str(path) for path in (args.old / "presets").glob("*.toml"))
+    # The presets both trees ship, so that the two exports do the same work (presets added
+    # since the baseline are left out of both).
+    ours = HERE.parent / "presets"
+    new_presets = [str(ours / Path(path).name) for path in old_presets]
+    new_presets = [path for path in new_presets if Path(path).exists()]
+    old_presets = [path for path in old_presets if (ours / Path(path).name).exists()]
     export = [*program, "presets", "export", "--jobs", "2", "--force"]
     new: dict[str, list[str]] = {
         "moviepy": [*baseline, str(out["moviepy"])],
@@ -187,7 +193,7 @@ def run_bench(work: Path, args: argparse.Namespace) -> None:
         "render": [*render, "-o", str(out["render"])],
         "4k-25s": [*render, *SIZE_4K, "-o", str(out["4k-25s"])],
         "4k-10min": [*render, *SIZE_4K, "--loop", "24", "-o", str(out["4k-10min"])],
-        "export": [*export, "--out", str(work / "export")],
+        "export": [*export, *new_presets, "--out", str(work / "export")],
         "gif": [*render, "-o", str(out["gif"])],
         "pillow-gif": [*pillow, str(out["pillow-gif"])],
         "help": [str(BIN / "afterimage-video"), "--help"],
