@@ -26,7 +26,7 @@ PLUGIN_INSTALLED := $(PLUGIN)/node_modules/.installed-by-npm-ci
 NODE_BIN := node_modules/.bin
 NPM_INSTALLED := node_modules/.installed-by-npm-ci
 
-.PHONY: test test-latest checks videos lock lock-upgrade gallery vendor clean
+.PHONY: test test-sweep test-latest checks videos lock lock-upgrade gallery vendor clean
 
 $(NPM_INSTALLED): package-lock.json package.json
 	npm ci --no-audit --no-fund --loglevel=error
@@ -45,6 +45,14 @@ $(UV): tools/uv-requirements.txt
 test: $(UV)
 	$(SYNC)
 	$(MAKE) --no-print-directory checks BIN=$(VENV)/bin
+
+# The sweeps' costliest cases (marked sweep: every profile at 8K UHD and at the largest size,
+# every whole frame rate), minutes of encoding that make test leaves to this target; CI runs
+# both.
+test-sweep: $(UV)
+	$(SYNC)
+	sh tools/ensure-test-tools
+	$(VENV)/bin/pytest -q -n auto -m sweep
 
 # The same checks against the newest release of every dependency and tool, in a virtualenv
 # of its own: a new mypy or numpy is met here before users meet it. Not part of CI.
@@ -66,7 +74,7 @@ checks:
 	$(NODE_BIN)/tsc --project tsconfig.study-experiment.json
 	node --test --test-reporter=dot $(NODE_TESTS)
 	cd $(PLUGIN) && npm test --silent
-	$(BIN)/pytest -q -n auto
+	$(BIN)/pytest -q -n auto -m "not sweep"
 
 # Every preset in presets/ into videos/ (clip + manifest), two at a time; presets whose
 # output is up to date with their content (and the code) are skipped. The package alone:

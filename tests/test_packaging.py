@@ -143,3 +143,10 @@ def test_the_pre_commit_hooks_run_the_linters_of_make_test() -> None:
     hooks = re.findall(r"^\s+entry: (.+)$", config, re.MULTILINE)
     linters = [command for command in make_checks() if "pytest" not in command]
     assert hooks == linters
+
+
+def test_ci_runs_the_sweep_that_make_test_leaves_out() -> None:
+    makefile = (ROOT / "Makefile").read_text(encoding="utf-8")
+    ci = (ROOT / ".ci" / "run").read_text(encoding="utf-8").splitlines()
+    assert '-m "not sweep"' in makefile and "-m sweep" in makefile
+    assert ci.index("make test") < ci.index("make test-sweep")

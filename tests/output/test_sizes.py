@@ -41,6 +41,8 @@ SIZES = {
     "the largest": (MAX_SIDE, MAX_SIDE),
 }
 CHARTED = ("4K UHD", "8K UHD", "the largest")
+# The two sizes whose codecs take minutes in all: make test-sweep, which CI runs after make test.
+SWEPT_APART = ("8K UHD", "the largest")
 RENDERED_AT_EVERY_SIZE = ("browser", "gif")
 # Each profile and the file it is written as (GIF and PNG sequences have no profile).
 OUTPUTS = {
@@ -81,12 +83,16 @@ def command(out: Path, profile: str, size: str) -> list[str | Path]:
     return [*args, "--profile", profile] if profile in ALL_PROFILES else args
 
 
+def marks_of(size: str) -> list[pytest.MarkDecorator]:
+    return [pytest.mark.slow] * (size in CHARTED) + [pytest.mark.sweep] * (size in SWEPT_APART)
+
+
 def cases() -> list[object]:
     return [
         pytest.param(
             profile,
             size,
-            marks=[pytest.mark.slow] if size in CHARTED else [],
+            marks=marks_of(size),
             id=f"{profile}-{size}",
         )
         for size in SIZES
@@ -166,6 +172,7 @@ def test_ffv1_is_cut_into_as_many_slices_as_its_size_needs(
 
 
 @pytest.mark.slow
+@pytest.mark.sweep
 @pytest.mark.parametrize(("width", "height"), [(5120, 4096), (8192, 4096)])
 def test_the_ffv1_encoder_takes_the_slices_at_the_issue_s_sizes(width: int, height: int) -> None:
     """The sizes of the report that the sweep above does not make (a flat grey: cheap)."""

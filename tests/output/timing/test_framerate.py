@@ -114,6 +114,7 @@ def _one_image_video(tmp_path: Path, fps: int) -> Path:
 
 
 @pytest.mark.slow
+@pytest.mark.sweep
 @pytest.mark.parametrize("first", range(1, 241, 30))
 def test_every_whole_rate_from_1_to_240_decodes_to_its_frame_count(
     tmp_path: Path, first: int
