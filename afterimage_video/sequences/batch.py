@@ -32,7 +32,7 @@ from afterimage_video.output.export.export import export
 from afterimage_video.output.writers.manifest import manifest_path
 from afterimage_video.program import package_version
 from afterimage_video.rendering.display import profile_document
-from afterimage_video.sequences.options import render_settings, video_request, with_display
+from afterimage_video.sequences.options import displayed_options, render_settings, video_request
 from afterimage_video.sequences.presets import Preset, load_preset, preset_inputs
 from afterimage_video.shapes.text.cellface import table_path
 from afterimage_video.shapes.text.fontfile import split_reference
@@ -180,7 +180,7 @@ def run_job(job: Job) -> Outcome:
     name = job.preset.stem
     try:
         preset = load_preset(job.preset, job.allow_outside)
-        options = with_display(preset.options)
+        options = displayed_options(preset.options)
         request = video_request(options, job.output, None)
         preset_keys = {"name": preset.name, "title": preset.title, "hash": job.fingerprint}
         request = replace(request, extra={**request.extra, "preset": preset_keys})

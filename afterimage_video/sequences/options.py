@@ -43,6 +43,7 @@ from afterimage_video.rendering.viewing import (
     Viewing,
     display_geometry,
     viewing_entry,
+    viewing_note,
 )
 from afterimage_video.rules.ruleset import BUILTIN_RULE_SETS, RuleSet
 from afterimage_video.shapes.target import TargetSpec
@@ -97,6 +98,32 @@ def with_display(options: SequenceOptions) -> SequenceOptions:
         rules=display_rules(options.rules, display),
         channel_rules=display_channel_rules(options.channel_rules, display),
     )
+
+
+def displayed_options(
+    base: SequenceOptions, given: SequenceOptions | None = None
+) -> SequenceOptions:
+    """The options a sequence is rendered with: `given`'s (the command line's) over `base`'s
+    (a preset's), shown on their display. A display given over the base sets the viewing in
+    place of the base's. The one resolution of a display that render, the playlist, the
+    batch export, the pages and the Python API share, so that a preset renders alike in all."""
+    given = given or SequenceOptions()
+    if given.display is not None:
+        base = replace(base, viewing=None)
+    return with_display(overlay(base, given))
+
+
+def display_notes(options: SequenceOptions) -> tuple[str, ...]:
+    """The lines render prints about displayed options: their display and its rule sets, and
+    what their viewing makes of the paper's lengths."""
+    notes: list[str] = []
+    if options.display is not None:
+        from afterimage_video.sequences.displays import display_note
+
+        notes.append(display_note(options.rules, options.display, options.channel_rules))
+    if options.viewing is not None:
+        notes.append(viewing_note(options.viewing, geometry_of(options)))
+    return tuple(notes)
 
 
 def overlay(base: SequenceOptions, top: SequenceOptions) -> SequenceOptions:

@@ -30,8 +30,7 @@ def add_render(render: argparse.ArgumentParser) -> None:
 def run_render(args: argparse.Namespace) -> int:
     from afterimage_video.cli.options.delivery import with_delivery
     from afterimage_video.output.export.export import export
-    from afterimage_video.rendering.viewing import viewing_note
-    from afterimage_video.sequences.options import geometry_of, render_settings, video_request
+    from afterimage_video.sequences.options import display_notes, render_settings, video_request
 
     wanted = (args.output, args.stills, args.sheet, args.preview, args.preview_video)
     no_output = all(path is None for path in wanted)
@@ -55,13 +54,7 @@ def run_render(args: argparse.Namespace) -> int:
     settings = replace(render_settings(options), ignore_naive_model=args.ignore_naive_model)
     with progress_on(sys.stderr) as progress:
         notes = (*unused, *export(settings, replace(request, progress=progress)))
-    if options.viewing is not None:
-        notes = (viewing_note(options.viewing, geometry_of(options)), *notes)
-    if options.display is not None:
-        from afterimage_video.sequences.displays import display_note
-
-        note = display_note(options.rules, options.display, options.channel_rules)
-        notes = (note, *notes)
+    notes = (*display_notes(options), *notes)
     for note in notes:
         tell(f"{PROG}: note: {note}")
     if args.audit:

@@ -328,10 +328,9 @@ def combined_options(args: argparse.Namespace) -> tuple[SequenceOptions, tuple[s
         SequenceOptions,
         Sources,
         check_sequence,
-        overlay,
+        displayed_options,
         unused_note,
         unused_preset_quality,
-        with_display,
     )
 
     given = options_from_args(args)
@@ -342,15 +341,14 @@ def combined_options(args: argparse.Namespace) -> tuple[SequenceOptions, tuple[s
     unused = unused_preset_quality(base, given, fmt)
     notes = tuple(unused_note(preset.path, base, key, fmt) for key in unused if preset)
     base = replace(base, **dict.fromkeys(unused))
-    if given.display is not None:  # the display named here sets the viewing, not the preset
-        base = replace(base, viewing=None)
     targets = sequence_targets(args, base.targets)
-    options = replace(overlay(base, given), targets=targets or None)
+    options = replace(displayed_options(base, given), targets=targets or None)
     named = {} if preset is None else dict(Sources.of_preset(preset.path, base).named)
     named.update({name: flag for name, flag in FLAGS.items() if getattr(given, name) is not None})
-    if options.viewing is None and "display" in named:
+    if given.display is not None and given.viewing is None:  # the display's, not the preset's
+        named.pop("viewing", None)
+    if "viewing" not in named and "display" in named:
         named["viewing"] = named["display"]
-    options = with_display(options)
     check_sequence(options, fmt, Sources(named))
     return options, notes
 
