@@ -37,7 +37,12 @@ from afterimage_video.api.outputs import (
 )
 from afterimage_video.errors import InputError
 from afterimage_video.rendering.pipeline import Rendered, RenderSettings, render
-from afterimage_video.sequences.options import SequenceOptions, render_settings
+from afterimage_video.sequences.options import (
+    SequenceOptions,
+    display_notes,
+    displayed_options,
+    render_settings,
+)
 from afterimage_video.sequences.presets import Preset, preset_from_document
 
 if TYPE_CHECKING:
@@ -86,9 +91,11 @@ class Sequence:
         self._allow_outside = allow_outside
         self.preset: Preset = preset_from_document(self.settings, self._path, allow_outside)
 
-    @property
+    @cached_property
     def options(self) -> SequenceOptions:
-        return self.preset.options
+        """The options it renders with: the preset's, shown on its display (its viewing and
+        tuned rule sets), resolved by the function render uses."""
+        return displayed_options(self.preset.options)
 
     @property
     def title(self) -> str:
@@ -167,6 +174,12 @@ class Sequence:
         return colour_previews(self.rendered, self.seconds, viewing=self.options.viewing)
 
     @property
+    def notes(self) -> tuple[str, ...]:
+        """What render says of it: the display and its rule sets, the viewing, and the render's
+        own notes (letters drawn narrow, ...)."""
+        return (*display_notes(self.options), *self.rendered.notes)
+
+    @property
     def seconds(self) -> Seconds:
         """The bias's and each trigger's seconds, at which the afterimage is predicted."""
         return sequence_seconds(self.options, len(self.triggers))
@@ -205,12 +218,15 @@ class Sequence:
             return ()
         if suffix in PLAYER_SUFFIXES:
             self.player(target)
-            return self.rendered.notes
-        return write_sequence(self.render_settings, self.options, target, None, progress)
+            return self.notes
+        notes = write_sequence(self.render_settings, self.options, target, None, progress)
+        return (*display_notes(self.options), *notes)
 
     def save_stills(self, folder: str | Path) -> tuple[str, ...]:
-        """bias.png, trigger-K.png and target-K.png into `folder` (render --stills)."""
-        return write_sequence(self.render_settings, self.options, None, Path(folder))
+        """bias.png, trigger-K.png and target-K.png into `folder` (render --stills); returns
+        render's notes."""
+        notes = write_sequence(self.render_settings, self.options, None, Path(folder))
+        return (*display_notes(self.options), *notes)
 
     def player(self, path: str | Path) -> None:
         """The player page (the player command): the sequence at 1:1 device pixels."""

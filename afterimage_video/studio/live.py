@@ -242,7 +242,7 @@ class Live:
             "inline": self.inline(images, have),
             "diagram": self.diagram_url(seq),
             "audit": audit,
-            "notes": list(seq.rendered.notes),
+            "notes": list(seq.notes),
             "frames": seq.frame_count,
             "rules": seq.render_settings.rules.name,
             "size": [seq.bias.shape[1], seq.bias.shape[0]],
