@@ -218,9 +218,8 @@ def player_sequence(args: argparse.Namespace, output: Path) -> PlayerSequence:
     from afterimage_video.output.export.clash import Written, refuse_clashes
     from afterimage_video.output.export.export import sequence_inputs
     from afterimage_video.rendering.pipeline import render
-    from afterimage_video.rendering.viewing import viewing_note
     from afterimage_video.sequences.catalogue import find_preset, preset_title
-    from afterimage_video.sequences.options import geometry_of, render_settings, video_request
+    from afterimage_video.sequences.options import display_notes, render_settings, video_request
 
     _refuse_video_options(args)
     options, notes = combined_options(args)
@@ -234,9 +233,7 @@ def player_sequence(args: argparse.Namespace, output: Path) -> PlayerSequence:
     refuse_clashes([Written("-o", output)], sequence_inputs(settings, request))
     rendered = render(settings)
     title = PROG if args.preset is None else preset_title(find_preset(args.preset))
-    notes = (*notes, *rendered.notes)
-    if options.viewing is not None:
-        notes = (viewing_note(options.viewing, geometry_of(options)), *notes)
+    notes = (*display_notes(options), *notes, *rendered.notes)
     return PlayerSequence(rendered, timing, title, request.exhibition, options.viewing, notes)
 
 
