@@ -57,7 +57,7 @@ from afterimage_video.program import package_version
 from afterimage_video.rendering.pipeline import RenderSettings, render
 from afterimage_video.rendering.viewing import PAPER_DISTANCE_CM, PAPER_DPI, Viewing
 from afterimage_video.sequences.catalogue import find_preset
-from afterimage_video.sequences.options import render_settings, video_request, with_display
+from afterimage_video.sequences.options import displayed_options, render_settings, video_request
 from afterimage_video.sequences.presets import load_preset, preset_inputs
 from afterimage_video.sourcefile import read_toml, stands_at
 
@@ -206,8 +206,8 @@ class ItemSequence:
 
 
 def item_sequence(item: Item, index: int, fps: Fraction | None) -> ItemSequence:
-    preset = load_preset(item.preset)
-    request = video_request(preset.options, None, None)
+    options = displayed_options(load_preset(item.preset).options)  # as render shows it
+    request = replace(video_request(options, None, None), viewing=options.viewing)
     timing = replace(
         request.timing,
         fps=fps or request.timing.fps,
@@ -215,7 +215,7 @@ def item_sequence(item: Item, index: int, fps: Fraction | None) -> ItemSequence:
         rest_seconds=item.rest_seconds,
         card_seconds=item.card_seconds,
     )
-    settings = render_settings(preset.options)
+    settings = render_settings(options)
     rendered = render(settings)
     triggers = len(rendered.trigger_images)
     play, _ = played(timing, triggers)
@@ -352,7 +352,9 @@ def playlist_viewing(playlist: Playlist) -> Viewing | None:
     """The viewing every item is made for, for what shows them all at one visual angle (the
     xr page, a glTF scene): each preset's viewing, or its display's; None (the paper's)
     where none gives one. Items whose pixels would be seen at different angles are refused."""
-    viewings = [with_display(load_preset(item.preset).options).viewing for item in playlist.items]
+    viewings = [
+        displayed_options(load_preset(item.preset).options).viewing for item in playlist.items
+    ]
     first = viewings[0]
     for index, (item, viewing) in enumerate(zip(playlist.items, viewings, strict=True), 1):
         if _pixel_angle(viewing) != _pixel_angle(first):

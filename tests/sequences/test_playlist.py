@@ -99,3 +99,46 @@ def test_a_playlist_is_refused_as_a_gif_before_any_work(tmp_path: Path, run_cli)
     show.write_text(SHOW)
     status, _, err = run_cli("playlist", show, "-o", tmp_path / "show.gif")
     assert status == 2 and "a playlist is written as" in err
+
+
+MINE = """name = "mine"
+dpi = 196
+distance_cm = 60
+gamma = 2.4
+[rules.f6]
+name = "f6-mine"
+pairs = [[1, 0.52, 1], [0, 0.3, 1], [0, 0.48, 2], [1, 0.7, 2]]
+"""
+ON_A_DISPLAY = """title = "{name}"
+{display}size = [400, 300]
+targets = [{{ pattern = "checkerboard" }}]
+seed = 4
+fps = 10
+bias_seconds = 1
+trigger_seconds = 0.5
+"""
+
+
+def test_an_item_is_shown_on_its_presets_display_as_render_shows_it(
+    tmp_path: Path,
+    run_cli,  # type: ignore[no-untyped-def]
+) -> None:
+    (tmp_path / "mine.toml").write_text(MINE)
+    (tmp_path / "on.toml").write_text(
+        ON_A_DISPLAY.format(name="on", display='display = "mine.toml"\n')
+    )
+    (tmp_path / "plain.toml").write_text(ON_A_DISPLAY.format(name="plain", display=""))
+    show = tmp_path / "show.toml"
+    show.write_text('items = [{ preset = "on.toml" }, { preset = "plain.toml" }]\n')
+    status, _, err = run_cli("playlist", show, "-o", tmp_path / "frames" / "frame-%06d.png")
+    assert status == 0, err
+    frames = sorted((tmp_path / "frames").glob("frame-*.png"))
+    assert len(frames) == 2 * (10 + 5)
+    for name, first in (("on", 0), ("plain", 15)):
+        stills = tmp_path / f"stills-{name}"
+        assert run_cli("render", tmp_path / f"{name}.toml", "--stills", stills)[0] == 0
+        # The bias's first frame and the trigger's, each the preset's still to the byte.
+        assert frames[first].read_bytes() == (stills / "bias.png").read_bytes(), name
+        assert frames[first + 10].read_bytes() == (stills / "trigger-1.png").read_bytes(), name
+    # The display made the difference: its tuned f6 and its squares of 50 px, not 25.
+    assert frames[0].read_bytes() != frames[15].read_bytes()
