@@ -18,7 +18,7 @@ from afterimage_video.output.timing.shown import sequence_images
 from afterimage_video.output.timing.timeline import Timing
 from afterimage_video.rendering.pipeline import Rendered, render
 from afterimage_video.sequences.catalogue import find_preset
-from afterimage_video.sequences.options import render_settings
+from afterimage_video.sequences.options import displayed_options, render_settings
 from afterimage_video.sequences.presets import load_preset, preset_inputs
 from afterimage_video.shapes.target import TextTarget
 from afterimage_video.web.analysis import COLUMNS
@@ -76,7 +76,7 @@ def design_inputs(design: Design, allow_outside: bool = False) -> list[Input]:
 
 def render_stimulus(stimulus: Stimulus, allow_outside: bool) -> Rendered:
     preset = load_preset(find_preset(stimulus.preset), allow_outside)
-    return render(render_settings(preset.options))
+    return render(render_settings(displayed_options(preset.options)))  # as render shows it
 
 
 def _segments(
