@@ -146,3 +146,21 @@ def test_a_presets_output_is_out_of_date_when_its_display_profile_changes(
     before = preset_fingerprint(load_preset(preset))
     path.write_text(path.read_text().replace("gamma = 2.4", "gamma = 2.5"))
     assert preset_fingerprint(load_preset(preset)) != before
+
+
+def test_presets_export_renders_a_presets_display_as_render_does(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    profile(tmp_path)
+    preset = tmp_path / "show.toml"
+    preset.write_text(
+        'title = "t"\ndisplay = "mine.toml"\ntargets = [{ pattern = "checkerboard" }]\n'
+        'size = [400, 300]\nfps = 10\nbias_seconds = 1\ntrigger_seconds = 0.5\nformat = "gif"\n'
+    )
+    status, _, err = run(["presets", "export", str(preset), "--out", str(tmp_path / "v")], capsys)
+    assert status == 0, err
+    exported = json.loads((tmp_path / "v" / "show.json").read_text())
+    rendered = manifest(["render", str(preset)], tmp_path / "r.json", capsys)
+    assert exported["rules"] == rendered["rules"] == {"name": "f6-mine", "pairs": F6_MINE}
+    for key in ("viewing", "display", "square", "blur", "size", "frame_count"):
+        assert exported[key] == rendered[key], key
