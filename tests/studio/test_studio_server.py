@@ -297,6 +297,7 @@ def test_a_preset_opens_with_every_setting_and_ctrl_c_ends_it_in_one_line(tmp_pa
     assert (studio.out / symbol).read_bytes() == drawing.read_bytes()
 
 
+@pytest.mark.slow  # a studio of its own, started and stopped: about 2 s
 def test_an_export_that_ffmpeg_crashes_on_is_told_as_a_fault_with_its_command(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
