@@ -24,9 +24,11 @@ from __future__ import annotations
 import itertools
 import warnings
 from functools import lru_cache
-from typing import Any, Literal, TypeGuard
+from typing import Literal, TypeGuard
 
 import numpy as np
+
+from afterimage_video.arrays import Floats
 
 Basis = Literal["rgb", "lms"]
 BASES: tuple[Basis, ...] = ("rgb", "lms")
@@ -36,8 +38,6 @@ CHANNEL_NAMES: dict[Basis, tuple[str, str, str]] = {
     "lms": ("L", "M", "S"),
 }
 REC709 = (0.2126, 0.7152, 0.0722)
-
-Floats = np.ndarray[Any, np.dtype[np.float64]]
 
 
 def is_basis(text: object) -> TypeGuard[Basis]:

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import io
 from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 from PIL import Image
 from playwright.sync_api import Page
 
-RGB = np.ndarray[Any, np.dtype[np.uint8]]
+from afterimage_video.arrays import RGB
+
 OpenPage = Callable[..., Page]
 
 

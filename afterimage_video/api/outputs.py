@@ -12,10 +12,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
 
-import numpy as np
-
+from afterimage_video.arrays import RGB
 from afterimage_video.output.export.atomic import check_output_folder, write_all
 from afterimage_video.output.export.export import export
 from afterimage_video.output.export.request import VideoRequest
@@ -26,11 +24,9 @@ from afterimage_video.perception.previews import Seconds
 from afterimage_video.rendering.pipeline import Rendered, RenderSettings
 from afterimage_video.sequences.options import SequenceOptions, video_request
 
-RGB = np.ndarray[Any, np.dtype[np.uint8]]
 Progress = Callable[[str], None]
 
 __all__ = [
-    "RGB",
     "Progress",
     "check_output_folder",
     "contact_sheet_image",

@@ -24,7 +24,6 @@ from typing import TYPE_CHECKING, Any, cast
 from afterimage_video.api.cache import RenderCache
 from afterimage_video.api.document import DEFAULT_TITLE, parsed, preset_toml, sequence_document
 from afterimage_video.api.outputs import (
-    RGB,
     Progress,
     contact_sheet_image,
     player_page,
@@ -35,6 +34,7 @@ from afterimage_video.api.outputs import (
     write_sequence,
     write_text,
 )
+from afterimage_video.arrays import RGB
 from afterimage_video.errors import InputError
 from afterimage_video.rendering.pipeline import Rendered, RenderSettings, render
 from afterimage_video.sequences.options import (

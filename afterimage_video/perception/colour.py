@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from afterimage_video.arrays import RGB, Grey, Intensities
 from afterimage_video.channels import from_display, luminance, opponent, to_display
 from afterimage_video.perception.audit import (
     RECOGNISABLE_SCORE,
@@ -36,8 +37,8 @@ from afterimage_video.perception.audit import (
     ocr_variants,
     shape_score,
 )
-from afterimage_video.perception.model import Intensities, ModelParams, adapted, gain, onset
-from afterimage_video.perception.ocr import Grey, read_texts, same_word, tesseract_path
+from afterimage_video.perception.model import ModelParams, adapted, gain, onset
+from afterimage_video.perception.ocr import read_texts, same_word, tesseract_path
 from afterimage_video.perception.previews import (
     Fading,
     OnScreen,
@@ -58,7 +59,6 @@ from afterimage_video.rendering.viewing import Viewing
 from afterimage_video.rules.colour import ChannelRules
 from afterimage_video.shapes.target import TextTarget
 
-RGB = np.ndarray[Any, np.dtype[np.uint8]]
 IMAGES = ("bias", "trigger", "afterimage")
 VIEWS = ("channel 1", "channel 2", "channel 3", "luminance", "red-green", "blue-yellow")
 

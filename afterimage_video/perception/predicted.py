@@ -6,6 +6,7 @@ from __future__ import annotations
 from collections.abc import Iterator, Sequence
 from typing import Any
 
+from afterimage_video.arrays import RGB
 from afterimage_video.perception.audit import Audit, audit_rendered
 from afterimage_video.perception.colour import (
     ColourAudit,
@@ -14,7 +15,7 @@ from afterimage_video.perception.colour import (
     colour_seen_frames,
 )
 from afterimage_video.perception.model import ModelParams
-from afterimage_video.perception.previews import RGB, OnScreen, Seconds, previews, seen_frames
+from afterimage_video.perception.previews import OnScreen, Seconds, previews, seen_frames
 from afterimage_video.rendering.pipeline import Rendered
 from afterimage_video.rendering.viewing import Viewing
 

@@ -16,10 +16,10 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
+from afterimage_video.arrays import RGB, Grid, Intensities
 from afterimage_video.channels import to_display
 from afterimage_video.grid import Geometry
 from afterimage_video.rendering.encode import encode_sequence
@@ -33,10 +33,6 @@ from afterimage_video.rendering.images import (
 from afterimage_video.rules.colour import ChannelRules, channel_seed
 from afterimage_video.shapes.colour import ColourContext, TargetColours, colour_layer
 from afterimage_video.shapes.target import TargetSpec
-
-Intensities = np.ndarray[Any, np.dtype[np.float64]]
-Grid = np.ndarray[Any, np.dtype[np.int64]]
-RGB = np.ndarray[Any, np.dtype[np.uint8]]
 
 
 @dataclass(frozen=True)

@@ -8,10 +8,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from functools import cached_property
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
-import numpy as np
-
+from afterimage_video.arrays import RGB, Grid, Intensities
 from afterimage_video.errors import InputError, WordMisfitError
 from afterimage_video.grid import Geometry
 from afterimage_video.limits import SEED
@@ -32,10 +31,6 @@ from afterimage_video.shapes.target import TargetSpec, TextTarget, checked_layer
 if TYPE_CHECKING:  # colour's modules load only for a colour render
     from afterimage_video.rules.colour import ChannelRules
     from afterimage_video.shapes.colour import TargetColours
-
-Grid = np.ndarray[Any, np.dtype[np.int64]]
-Intensities = np.ndarray[Any, np.dtype[np.float64]]
-RGB = np.ndarray[Any, np.dtype[np.uint8]]
 
 DEFAULT_SEED = 0
 

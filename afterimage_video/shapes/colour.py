@@ -25,10 +25,10 @@ from typing import Any
 
 import numpy as np
 
-from afterimage_video.channels import Basis, Floats, from_display, to_display
+from afterimage_video.arrays import ColourGrid, Floats, Grid
+from afterimage_video.channels import Basis, from_display, to_display
 from afterimage_video.errors import FitError, ShapeError
 from afterimage_video.grid import Geometry
-from afterimage_video.shapes.layer import Grid
 from afterimage_video.shapes.lightness import nearest_levels
 from afterimage_video.shapes.svg.csscolour import parse_colour
 from afterimage_video.shapes.target import (
@@ -44,7 +44,6 @@ from afterimage_video.shapes.target import (
 Ranks = tuple[int, int, int]
 Levels = tuple[int, int, int]
 RGB = tuple[float, float, float]  # sRGB on the 0..255 scale
-ColourGrid = np.ndarray[Any, np.dtype[np.int64]]  # (3, rows, columns): each channel's ranks
 
 WHITE: RGB = (255.0, 255.0, 255.0)
 BLACK: RGB = (0.0, 0.0, 0.0)

@@ -27,8 +27,8 @@ from typing import TYPE_CHECKING, Any
 from PIL import Image
 
 from afterimage_video.api.cache import Kept, RenderCache
-from afterimage_video.api.outputs import RGB
 from afterimage_video.api.sequence import Sequence
+from afterimage_video.arrays import RGB
 from afterimage_video.errors import AfterimageError, InputError
 from afterimage_video.studio.workspace import FILES, Workspace
 

@@ -20,9 +20,8 @@ from typing import Any
 
 import numpy as np
 
+from afterimage_video.arrays import RGB
 from afterimage_video.output.writers.stills import png_bytes
-
-RGB = np.ndarray[Any, np.dtype[np.uint8]]
 
 _STYLE = re.compile(r'<link rel="stylesheet" href="([\w.-]+)" />')
 # A script may be in a folder of its own (vendor/three.min.js: npm code, built, not ours).

@@ -22,7 +22,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from afterimage_video.errors import InputError, InternalError, OutputError
+from afterimage_video.arrays import RGB, Mask
+from afterimage_video.errors import InputError, InternalError, OutputError, reworded
 from afterimage_video.grid import Geometry
 from afterimage_video.output.export.atomic import Writer, check_distinct
 from afterimage_video.output.export.clash import Input, Written, refuse_clashes
@@ -51,9 +52,6 @@ from afterimage_video.shapes.target import PatternTarget, TargetSpec, TextTarget
 
 if TYPE_CHECKING:
     from afterimage_video.output.writers.mp4 import Mp4Video
-
-Mask = np.ndarray[Any, np.dtype[np.bool_]]
-RGB = np.ndarray[Any, np.dtype[np.uint8]]
 
 
 def _checked_timecode(timecode: str | None, fps: Fraction) -> str | None:
@@ -451,5 +449,5 @@ def _encoded(
 
     try:
         return encode_video(images, timeline, options, probes)
-    except (OutputError, InternalError) as error:  # a crash of ffmpeg names the output too
-        raise type(error)(f"{output}: {error}") from None
+    except (OutputError, InternalError) as error:  # a fault of ffmpeg's names the output too
+        raise reworded(error, f"{output}: {error}") from None

@@ -7,10 +7,9 @@ from typing import Any
 
 import numpy as np
 
+from afterimage_video.arrays import RGB
 from afterimage_video.output.codec.yuv import decoded_rgb_at
 from afterimage_video.output.export.mp4_options import LOWEST_BROWSER_CRF
-
-RGB = np.ndarray[Any, np.dtype[np.uint8]]
 
 CRF_STEP = 2.0  # how far each retry lowers the crf when a probe decodes too far off
 MAX_GREY_ERROR = 2.0  # /255, at every probe pixel after decoding (browser profile)

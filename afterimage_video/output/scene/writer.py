@@ -13,8 +13,7 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
+from afterimage_video.arrays import RGB
 from afterimage_video.errors import InputError
 from afterimage_video.output.export.formats import SCENE_FORMATS
 from afterimage_video.output.scene.container import glb_bytes, gltf_bytes
@@ -30,8 +29,6 @@ from afterimage_video.output.timing.timeline import Timeline
 from afterimage_video.output.writers.stills import png_bytes
 from afterimage_video.program import PROG, package_version
 from afterimage_video.rendering.viewing import Viewing
-
-RGB = np.ndarray[Any, np.dtype[np.uint8]]
 
 
 @dataclass(frozen=True)

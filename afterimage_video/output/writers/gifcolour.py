@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from afterimage_video.arrays import RGB, Mask
 from afterimage_video.output.writers.gif import (
     MAX_COLOURS,
     ColourMerge,
@@ -29,8 +30,6 @@ from afterimage_video.output.writers.gif import (
     paletted,
 )
 
-RGB = np.ndarray[Any, np.dtype[np.uint8]]
-Mask = np.ndarray[Any, np.dtype[np.bool_]]
 LISTED_MERGES = 64
 CHUNK = 4096  # colours compared with the palette at once
 

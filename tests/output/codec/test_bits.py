@@ -8,9 +8,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from afterimage_video.errors import OutputError
-from afterimage_video.output.codec.cabac import BitWriter
-from afterimage_video.output.codec.h264 import BitReader, overwrite_bits, to_nal, to_rbsp
+from afterimage_video.errors import InternalError
+from afterimage_video.output.codec.nal import BitReader, BitWriter, overwrite_bits, to_nal, to_rbsp
 
 
 def written(out: BitWriter) -> str:
@@ -107,7 +106,7 @@ def test_the_reader_reads_back_every_exp_golomb_code(values: list[int]) -> None:
 
 def test_the_reader_refuses_to_read_past_the_end() -> None:
     reader = BitReader(b"\x00")
-    with pytest.raises(OutputError, match="ends early"):
+    with pytest.raises(InternalError, match="ends early"):
         reader.exp_golomb()
 
 

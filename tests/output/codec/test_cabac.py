@@ -21,10 +21,10 @@ from hypothesis import strategies as st
 from afterimage_video.output.codec.cabac import (
     RANGE_LPS,
     TRANS_LPS,
-    BitWriter,
     CabacWriter,
     context_state,
 )
+from afterimage_video.output.codec.nal import BitWriter
 
 
 def coded(state: int, mps: int, bins: list[int]) -> str:

@@ -19,8 +19,8 @@ from rawstreams import (
     slice_headers,
 )
 
-from afterimage_video.output.codec import h264
-from afterimage_video.output.codec.cabac import BitWriter
+from afterimage_video.output.codec import h264, nal
+from afterimage_video.output.codec.nal import BitWriter
 from afterimage_video.output.export.mp4_options import Mp4Options
 from afterimage_video.output.writers import mp4
 
@@ -37,7 +37,7 @@ def x264_still(options: Mp4Options, seed: int = 7) -> h264.StillStream:
 def pps_with_init_qp(pps: bytes, pps_id: int, init_qp: int) -> bytes:
     """x264's PPS as another PPS (`pps_id`) with another pic_init_qp (7.3.2.2), so that a
     skip slice can be coded from any initial CABAC state and still refer to the same SPS."""
-    reader = h264.BitReader(h264.to_rbsp(pps))
+    reader = nal.BitReader(nal.to_rbsp(pps))
     out = BitWriter()
     out.bits(reader.bits(8), 8)  # NAL header
     reader.exp_golomb()
@@ -49,12 +49,12 @@ def pps_with_init_qp(pps: bytes, pps_id: int, init_qp: int) -> bytes:
     out.bits(reader.bits(3), 3)  # weighted_pred_flag, weighted_bipred_idc
     reader.exp_golomb()  # pic_init_qp_minus26
     out.se(init_qp - 26)
-    rbsp = h264.to_rbsp(pps)
-    stop = h264.stop_bit_position(rbsp)
-    out.bits(h264.bits_between(rbsp, reader.position, stop), stop - reader.position)
+    rbsp = nal.to_rbsp(pps)
+    stop = nal.stop_bit_position(rbsp)
+    out.bits(nal.bits_between(rbsp, reader.position, stop), stop - reader.position)
     out.bits(1, 1)
     out.fill(0)
-    return h264.to_nal(out.to_bytes())
+    return nal.to_nal(out.to_bytes())
 
 
 def frame_nums(count: int, facts: h264.StreamFacts) -> list[int]:
@@ -91,7 +91,7 @@ def numbering_problems(headers: Sequence[Header], expected: Sequence[int]) -> li
 def repeated(still: h264.StillStream, repeat: bytes, count: int, *pps: bytes) -> bytes:
     """The picture's IDR, then `count` copies of `repeat`, numbered 1, 2, ..."""
     copies = [h264.with_frame_num(repeat, number, still.facts) for number in range(1, count + 1)]
-    return h264.annex_b([still.sps, still.pps, *pps, still.idr, *copies])
+    return nal.annex_b([still.sps, still.pps, *pps, still.idr, *copies])
 
 
 @pytest.mark.parametrize(
@@ -110,7 +110,7 @@ def test_skip_slices_decode_to_their_picture_in_ffmpeg_and_openh264(
     count = (1 << still.facts.log2_max_frame_num) + 3  # frame_num wraps round
     stream = repeated(still, repeat, count, *extra)
     assert copies_problems(stream, count + 1) == []
-    alone = ffmpeg_decoded(h264.annex_b([still.sps, still.pps, still.idr]), "h264", WIDTH, HEIGHT)
+    alone = ffmpeg_decoded(nal.annex_b([still.sps, still.pps, still.idr]), "h264", WIDTH, HEIGHT)
     assert (ffmpeg_decoded(stream, "h264", WIDTH, HEIGHT)[0] == alone[0]).all()
     headers = slice_headers(stream, "h264")
     assert numbering_problems(headers, frame_nums(count + 1, still.facts)) == []
@@ -123,7 +123,7 @@ def test_a_skip_slices_header_is_the_fields_written_where_the_parser_finds_them(
     still = x264_still(options)
     picture = h264.picture_facts(still.pps)
     copies = [still.repeats()[number] for number in (1, 5, 15)]
-    headers = slice_headers(h264.annex_b([still.sps, still.pps, still.idr, *copies]), "h264")
+    headers = slice_headers(nal.annex_b([still.sps, still.pps, still.idr, *copies]), "h264")
     expected = {
         "nal_ref_idc": 2,  # a reference: the next copy predicts from this one
         "nal_unit_type": 1,
@@ -144,7 +144,7 @@ def test_a_skip_slices_header_is_the_fields_written_where_the_parser_finds_them(
     for header, copy, number in zip(headers[1:], copies, (1, 5, 15), strict=True):
         assert {name: header[name] for name in expected} == expected
         assert header["frame_num"] == number
-        rbsp = h264.to_rbsp(copy)
+        rbsp = nal.to_rbsp(copy)
         assert header.fields["frame_num"].position == h264.frame_num_position(rbsp)
         assert len(header.fields["frame_num"].bits) == still.facts.log2_max_frame_num
         assert h264.slice_frame_num(copy, still.facts) == number
@@ -159,11 +159,11 @@ def test_renumbered_idrs_read_as_numbered_and_decode_to_their_picture(
     # IDRs in a row, each numbered apart from the one before (7.4.3), a long ue(v) among them.
     numbers = [0, 1, 0, 2, 300, 1]
     idrs = [still.numbered_idr(number) for number in numbers]
-    stream = h264.annex_b([still.sps, still.pps, *idrs])
+    stream = nal.annex_b([still.sps, still.pps, *idrs])
     headers = slice_headers(stream, "h264")
     assert [header["idr_pic_id"] for header in headers] == numbers
     for header, idr in zip(headers, idrs, strict=True):
-        found = h264.idr_header(h264.to_rbsp(idr), still.facts, picture)
+        found = h264.idr_header(nal.to_rbsp(idr), still.facts, picture)
         traced = header.fields["idr_pic_id"]
         assert (traced.position, traced.position + len(traced.bits)) == (
             found.id_start,
@@ -179,9 +179,9 @@ def test_renumbered_idrs_read_as_numbered_and_decode_to_their_picture(
 
 def flipped(unit: bytes, bit: int) -> bytes:
     """The NAL unit with one bit of its RBSP flipped."""
-    rbsp = bytearray(h264.to_rbsp(unit))
+    rbsp = bytearray(nal.to_rbsp(unit))
     rbsp[bit // 8] ^= 0x80 >> (bit % 8)
-    return h264.to_nal(bytes(rbsp))
+    return nal.to_nal(bytes(rbsp))
 
 
 @pytest.mark.parametrize("where", ["frame_num", "data"])
@@ -191,8 +191,8 @@ def test_a_flipped_bit_in_a_copy_is_caught(where: str) -> None:
     still = x264_still(CABAC)
     count = 6
     copies = [still.repeats()[number] for number in range(1, count + 1)]
-    clean = h264.annex_b([still.sps, still.pps, still.idr, *copies])
-    rbsp = h264.to_rbsp(copies[2])
+    clean = nal.annex_b([still.sps, still.pps, still.idr, *copies])
+    rbsp = nal.to_rbsp(copies[2])
     if where == "frame_num":
         bit = h264.frame_num_position(rbsp) + 1
     else:  # the first bit of the CABAC data, which starts at the byte after the header
@@ -201,7 +201,7 @@ def test_a_flipped_bit_in_a_copy_is_caught(where: str) -> None:
         end = max(field.position + len(field.bits) for field in fields)
         bit = -(-end // 8) * 8
     copies[2] = flipped(copies[2], bit)
-    stream = h264.annex_b([still.sps, still.pps, still.idr, *copies])
+    stream = nal.annex_b([still.sps, still.pps, still.idr, *copies])
     assert stream != clean and copies_problems(clean, count + 1) == []
     headers = slice_headers(stream, "h264")
     problems = numbering_problems(headers, frame_nums(count + 1, still.facts))

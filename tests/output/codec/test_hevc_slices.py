@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from rawstreams import Header, ffmpeg_decoded, libde265_decoded, slice_headers, traced_headers
 
-from afterimage_video.output.codec import h264, hevc
+from afterimage_video.output.codec import hevc, nal
 from afterimage_video.output.writers.hevc import coded_size, encode_still
 
 FPS = Fraction(30)
@@ -55,7 +55,7 @@ def copies_problems(stream: bytes, frames: int, width: int, height: int) -> list
 
 
 def traced_sps(still: hevc.HevcStill) -> Header:
-    stream = h264.annex_b([*still.parameter_sets, still.idr])
+    stream = nal.annex_b([*still.parameter_sets, still.idr])
     return next(h for h in traced_headers(stream, "hevc") if h.heading == "Sequence Parameter Set")
 
 
@@ -71,12 +71,12 @@ def test_every_copy_counts_its_poc_up_and_wraps_and_decodes_to_the_picture(
     still: hevc.HevcStill,
 ) -> None:
     frames = (1 << still.poc_bits) + 44  # past MaxPicOrderCntLsb: the lsb wraps round
-    stream = h264.annex_b(still.parameter_sets) + still.chunk(frames)
+    stream = nal.annex_b(still.parameter_sets) + still.chunk(frames)
     headers = slice_headers(stream, "hevc")
     assert len(headers) == frames
     assert poc_problems(headers, still.poc_bits) == []
     assert copies_problems(stream, frames, 64, 48) == []
-    alone = ffmpeg_decoded(h264.annex_b([*still.parameter_sets, still.idr]), "hevc", 64, 48)
+    alone = ffmpeg_decoded(nal.annex_b([*still.parameter_sets, still.idr]), "hevc", 64, 48)
     assert (libde265_decoded(stream, 64, 48)[0] == alone[0]).all()
 
 
@@ -84,13 +84,13 @@ def test_the_poc_lies_where_the_parser_finds_it(still: hevc.HevcStill) -> None:
     sps = traced_sps(still)
     assert still.poc_bits == sps["log2_max_pic_order_cnt_lsb_minus4"] + 4
     copy = hevc.with_poc(still.repeat, 77, still.poc_bits)
-    stream = h264.annex_b([*still.parameter_sets, still.idr, copy])
+    stream = nal.annex_b([*still.parameter_sets, still.idr, copy])
     header = slice_headers(stream, "hevc")[1]
     traced = header.fields["slice_pic_order_cnt_lsb"]
     assert traced.value == 77 and len(traced.bits) == still.poc_bits
-    assert traced.position == hevc.poc_position(h264.to_rbsp(copy))
+    assert traced.position == hevc.poc_position(nal.to_rbsp(copy))
     # Everything after the POC is the P slice's own, as x265 wrote it.
-    written = slice_headers(h264.annex_b([*still.parameter_sets, still.idr, still.repeat]), "hevc")
+    written = slice_headers(nal.annex_b([*still.parameter_sets, still.idr, still.repeat]), "hevc")
     after = {k: v.value for k, v in header.fields.items() if v.position > traced.position}
     assert after == {k: v.value for k, v in written[1].fields.items() if k in after}
     assert header["slice_type"] == 1  # P
@@ -106,14 +106,14 @@ def test_the_conformance_window_crops_the_padding_in_every_decoder(width: int, h
     window = [sps[f"conf_win_{side}_offset"] for side in ("left", "right", "top", "bottom")]
     assert window == [0, (coded[0] - width) // 2, 0, (coded[1] - height) // 2]  # 4:2:0 units
     assert still.poc_bits == sps["log2_max_pic_order_cnt_lsb_minus4"] + 4  # read past it
-    stream = h264.annex_b(still.parameter_sets) + still.chunk(5)
+    stream = nal.annex_b(still.parameter_sets) + still.chunk(5)
     assert copies_problems(stream, 5, width, height) == []
 
 
 def flipped(unit: bytes, bit: int) -> bytes:
-    rbsp = bytearray(h264.to_rbsp(unit))
+    rbsp = bytearray(nal.to_rbsp(unit))
     rbsp[bit // 8] ^= 0x80 >> (bit % 8)
-    return h264.to_nal(bytes(rbsp))
+    return nal.to_nal(bytes(rbsp))
 
 
 @pytest.mark.parametrize("where", ["poc", "data"])
@@ -121,18 +121,18 @@ def test_a_flipped_bit_in_a_copy_is_caught(still: hevc.HevcStill, where: str) ->
     # The checks above can fail: one bit of one copy changed, in its POC or at the start of
     # its slice data (the byte after the header), and the trace or the decoders say so.
     frames = 6
-    units = h264.split_nal_units(h264.annex_b(still.parameter_sets) + still.chunk(frames))
+    units = nal.split_nal_units(nal.annex_b(still.parameter_sets) + still.chunk(frames))
     copies = [index for index, unit in enumerate(units) if hevc.nal_type(unit) == hevc.TRAIL_R]
     target = copies[2]
-    rbsp = h264.to_rbsp(units[target])
+    rbsp = nal.to_rbsp(units[target])
     if where == "poc":
         bit = hevc.poc_position(rbsp) + still.poc_bits - 1
     else:
-        header = slice_headers(h264.annex_b(units), "hevc")[3]
+        header = slice_headers(nal.annex_b(units), "hevc")[3]
         end = max(field.position + len(field.bits) for field in header.fields.values())
         bit = -(-end // 8) * 8
     units[target] = flipped(units[target], bit)
-    stream = h264.annex_b(units)
+    stream = nal.annex_b(units)
     problems = poc_problems(slice_headers(stream, "hevc"), still.poc_bits)
     problems += copies_problems(stream, frames, 64, 48)
     assert problems != []

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
@@ -11,6 +10,7 @@ from errorlines import the_error_line
 from PIL import Image
 from shapes_helpers import bar_font
 
+from afterimage_video.arrays import RGB
 from afterimage_video.cli.main import main
 from afterimage_video.errors import InputError
 from afterimage_video.output.pictures.sheets import (
@@ -23,8 +23,6 @@ from afterimage_video.output.pictures.sheets import (
     contact_sheet,
     crop_middle,
 )
-
-RGB = np.ndarray[Any, np.dtype[np.uint8]]
 
 
 def box_font(path: Path) -> Path:
