@@ -21,7 +21,7 @@ from functools import cached_property
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
 
-from afterimage_video.api.cache import RenderCache
+from afterimage_video.api.cache import RenderCache, weight_of
 from afterimage_video.api.document import DEFAULT_TITLE, parsed, preset_toml, sequence_document
 from afterimage_video.api.outputs import (
     Progress,
@@ -110,7 +110,8 @@ class Sequence:
         settings = self.render_settings
         if self.cache is None:
             return render(settings)
-        found = self.cache.rendered.get(settings, lambda: render(settings))
+        weight = weight_of(settings.geometry.width, settings.geometry.height)
+        found = self.cache.rendered.get(settings, lambda: render(settings), weight)
         return cast(Rendered, found)
 
     def replace(self, **changes: Any) -> Sequence:
@@ -157,7 +158,9 @@ class Sequence:
 
         if self.cache is None:
             return compute()
-        found = self.cache.percepts.get((self.render_settings, seconds, viewing), compute)
+        geometry = self.render_settings.geometry
+        weight = weight_of(geometry.width, geometry.height)
+        found = self.cache.percepts.get((self.render_settings, seconds, viewing), compute, weight)
         return cast("Percepts", found)
 
     @property
