@@ -83,7 +83,7 @@ def test_an_independent_decoder_decodes_every_planned_frame_as_ffmpeg_does(name:
         assert np.array_equal(frames, ffmpeg_frames(result.path, width, height))
 
 
-@pytest.mark.parametrize("name", [n for n in BROWSER if "playlist" not in n])
+@pytest.mark.parametrize("name", [n for n in BROWSER + HEVC if "playlist" not in n])
 def test_the_decoded_cell_centres_keep_the_stills_greys(name: str) -> None:
     result = rendered(name)
     width, height = result.case.dimensions

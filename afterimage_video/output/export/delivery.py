@@ -49,9 +49,15 @@ class Delivered:
 
 
 def delivery_sequence(
-    output: Path, fmt: str, images: Mapping[str, RGB], timeline: Timeline, request: VideoRequest
+    output: Path,
+    fmt: str,
+    images: Mapping[str, RGB],
+    timeline: Timeline,
+    request: VideoRequest,
+    probes: Any = None,
 ) -> Delivered:
-    """The sequence in one of the delivery formats; an encoder failure names `output`."""
+    """The sequence in one of the delivery formats; an encoder failure names `output`; the
+    hevc profile keeps the greys at `probes` (the cell centres) as the browser profile does."""
     if fmt == PNG_SEQUENCE:
         staged = pngseq.stage(output, images, timeline)
         return Delivered(None, staged=staged)
@@ -64,9 +70,9 @@ def delivery_sequence(
         if profile == "hevc":
             from afterimage_video.output.writers import hevc
 
-            video = hevc.encode_video(images, timeline, request.mp4.crf, timecode)
-            keys = manifest | {"crf": request.mp4.crf}
-            return Delivered(hevc.hevc_writer(video), (), keys)
+            video = hevc.encode_video(images, timeline, request.mp4.crf, timecode, probes)
+            keys = manifest | {"crf": request.mp4.crf, "crf_used": video.crfs}
+            return Delivered(hevc.hevc_writer(video), video.notes(), keys)
         coded = intra.encode_video(images, timeline, intra.PROFILES[profile], timecode)
     except (OutputError, InternalError) as error:  # a fault of ffmpeg's names the output too
         raise reworded(error, f"{output}: {error}") from None
@@ -83,7 +89,7 @@ def any_format_sequence(
 ) -> Delivered:
     """The sequence in any video format but GIF (a playlist's output): MP4 as well."""
     if fmt != "mp4" or request.profile == "hevc":
-        return delivery_sequence(output, fmt, images, timeline, request)
+        return delivery_sequence(output, fmt, images, timeline, request, probes)
     from dataclasses import replace
 
     from afterimage_video.output.writers.mp4 import encode_video, mp4_writer

@@ -254,15 +254,19 @@ def _mp4_sequence(
     # Only here: a GIF's or a film's run has no need of the MP4 writer and its H.264 code.
     from afterimage_video.output.writers.mp4 import mp4_writer
 
-    # The greys that must survive lossy coding are the cells' own, not the crosshair's.
-    geometry, crosshair = settings.geometry, settings.crosshair
-    probes = cell_centre_mask(geometry) & ~crosshair_mask(geometry, crosshair)
-    video = _encoded(output, images, timeline, options, probes)
+    video = _encoded(output, images, timeline, options, _probes(settings))
     manifest: dict[str, Any] = {"plays": timing.plays, "profile": options.profile}
     # The exact profile is lossless (qp 0): a crf there would claim a quality it has not.
     if options.profile != "exact":
         manifest |= {"crf": options.crf, "crf_used": video.crfs}
     return _Sequence(mp4_writer(video), video.notes(), manifest)
+
+
+def _probes(settings: RenderSettings) -> Mask:
+    """The pixels whose greys must survive lossy coding: the cells' centres, not the
+    crosshair's."""
+    geometry, crosshair = settings.geometry, settings.crosshair
+    return cell_centre_mask(geometry) & ~crosshair_mask(geometry, crosshair)
 
 
 def _sequence(
@@ -293,7 +297,7 @@ def _sequence(
     from afterimage_video.output.export.delivery import DELIVERY_FORMATS, delivery_sequence
 
     if fmt in DELIVERY_FORMATS or fmt == "mp4":
-        delivered = delivery_sequence(output, fmt, images, timeline, request)
+        delivered = delivery_sequence(output, fmt, images, timeline, request, _probes(settings))
         keys = {"plays": timing.plays, **delivered.manifest}
         return _Sequence(delivered.writer, delivered.notes, keys, delivered.staged)
     return _Sequence(None, (), {"plays": timing.plays})

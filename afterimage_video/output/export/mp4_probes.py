@@ -45,3 +45,12 @@ def allowed_error(image: RGB, ys: Any, xs: Any) -> float:
     probed = image[ys, xs]
     grey = bool((probed[:, 0] == probed[:, 1]).all() and (probed[:, 1] == probed[:, 2]).all())
     return MAX_GREY_ERROR if grey else MAX_COLOUR_ERROR
+
+
+def lowered_crf_note(name: str, used: float, asked: float, allowed: float) -> str:
+    """The note for an image coded at a lower crf than asked, so as to keep its probes."""
+    kept = "grey" if allowed == MAX_GREY_ERROR else "colour in each channel"
+    return (
+        f"{name}: coded at crf {used:g} instead of {asked:g}, so that every cell"
+        f" centre decodes within {allowed:g}/255 of its {kept}"
+    )

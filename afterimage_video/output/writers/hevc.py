@@ -11,6 +11,12 @@ candidates then come from its own picture only, the same for every copy), and
 so is SAO (its offsets would be added again on every copy). The copies are
 decoded and compared before muxing, as for H.264.
 
+As the browser profile does, each image's decoded IDR picture is read at the cell
+centres (the probes): where one strays more than MAX_GREY_ERROR from its grey (small
+squares next to sharp blur bands cost bits), the image is coded again at a lower crf, down
+to LOWEST_BROWSER_CRF, and a note says so; the decode is made anyway (it is the P
+picture's source), so the check costs next to nothing when the first crf passes.
+
 Each image's run of frames starts with an IDR picture at least every 2 s, so
 GOPs are closed and players can seek; there are no B-frames. The MP4 is tagged
 ``hvc1`` (QuickTime and Apple players need it), with the parameter sets only
@@ -22,14 +28,14 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
 
-from afterimage_video.arrays import RGB
-from afterimage_video.errors import InputError, InternalError
+from afterimage_video.arrays import RGB, Mask
+from afterimage_video.errors import InputError, InternalError, OutputError
 from afterimage_video.output.codec.colour import ycbcr_planes
 from afterimage_video.output.codec.hevc import HevcStill, still_from_stream, with_conformance_window
 from afterimage_video.output.codec.still import (
@@ -41,6 +47,13 @@ from afterimage_video.output.codec.still import (
 )
 from afterimage_video.output.container.mux import Muxing, copy_arguments
 from afterimage_video.output.export.formats import size_problem
+from afterimage_video.output.export.mp4_options import LOWEST_BROWSER_CRF
+from afterimage_video.output.export.mp4_probes import (
+    allowed_error,
+    crf_steps,
+    lowered_crf_note,
+    probe_error,
+)
 from afterimage_video.output.ffmpeg.encoders import quiet_ffmpeg, raw_frames, require_encoder
 from afterimage_video.output.ffmpeg.piping import run_fed, run_ffmpeg
 from afterimage_video.output.timing.framerate import fps_text
@@ -89,8 +102,19 @@ def coded_size(width: int, height: int) -> tuple[int, int]:
     return whole(width), whole(height)
 
 
-def encode_still(image: RGB, fps: Fraction, crf: float) -> HevcStill:
-    """The IDR picture, then a P picture whose source is that IDR decoded: all skips.
+@dataclass(frozen=True)
+class CodedStill:
+    """One image's pictures, the crf they were coded at and how far its probes decode."""
+
+    still: HevcStill
+    crf: float
+    error: float  # the largest decoded deviation at the probes, in 1/255
+    allowed: float  # the most it may be (a grey's or a colour's, see mp4_probes)
+
+
+def encode_still(image: RGB, fps: Fraction, crf: float, probes: Mask | None = None) -> CodedStill:
+    """The IDR picture, then a P picture whose source is that IDR decoded: all skips; at the
+    first crf from `crf` down whose IDR keeps the probes' greys.
 
     x265 codes whole 8 x 8 blocks; given another size it pads the picture itself
     and crops it in the SPS, and its P picture then sees a source whose padding
@@ -105,16 +129,22 @@ def encode_still(image: RGB, fps: Fraction, crf: float) -> HevcStill:
     size = coded_size(width, height)
     padded = np.pad(image, ((0, size[1] - height), (0, size[0] - width), (0, 0)), mode="edge")
     source = ycbcr_planes(padded, 8, "420")
-    keyframe = _encode(source, size, 1, fps, crf)
+    ys, xs = np.nonzero(probes) if probes is not None else (np.zeros(0, int), np.zeros(0, int))
+    allowed = allowed_error(image, ys, xs) if len(ys) else 0.0
     decode = [*quiet_ffmpeg(), "-f", "hevc", "-i", "pipe:0"]
     decode += ["-f", "rawvideo", "-pix_fmt", "yuv420p", "pipe:1"]
-    reference = run_ffmpeg(decode, keyframe, "decoding the keyframe")
-    still = still_from_stream(_encode(source + reference, size, 2, fps, crf))
-    if size == (width, height):
-        return still
-    vps, sps, pps = still.parameter_sets
-    cropped = with_conformance_window(sps, size[0] - width, size[1] - height)
-    return replace(still, parameter_sets=(vps, cropped, pps))
+    for attempt in crf_steps(crf, LOWEST_BROWSER_CRF):
+        keyframe = _encode(source, size, 1, fps, attempt)
+        reference = run_ffmpeg(decode, keyframe, "decoding the keyframe")
+        error = probe_error(reference, size, image, ys, xs, "420")
+        if error <= allowed:
+            break
+    still = still_from_stream(_encode(source + reference, size, 2, fps, attempt))
+    if size != (width, height):
+        vps, sps, pps = still.parameter_sets
+        cropped = with_conformance_window(sps, size[0] - width, size[1] - height)
+        still = replace(still, parameter_sets=(vps, cropped, pps))
+    return CodedStill(still, attempt, error, allowed)
 
 
 def check_repeats(stills: Sequence[HevcStill]) -> None:
@@ -132,10 +162,29 @@ class HevcVideo:
     stills: Mapping[str, HevcStill]
     timeline: Timeline
     timecode: str | None
+    crf: float = 0.0  # the crf asked for
+    coded: Mapping[str, CodedStill] = field(default_factory=dict)
+
+    @property
+    def crfs(self) -> dict[str, float]:
+        """The crf each image was coded at."""
+        return {name: coded.crf for name, coded in self.coded.items()}
+
+    def notes(self) -> tuple[str, ...]:
+        """A line for every image coded at a lower crf than asked, and why."""
+        return tuple(
+            lowered_crf_note(name, coded.crf, self.crf, coded.allowed)
+            for name, coded in self.coded.items()
+            if coded.crf != self.crf
+        )
 
 
 def encode_video(
-    images: Mapping[str, RGB], timeline: Timeline, crf: float, timecode: str | None
+    images: Mapping[str, RGB],
+    timeline: Timeline,
+    crf: float,
+    timecode: str | None,
+    probes: Mask | None = None,
 ) -> HevcVideo:
     names = list(timeline.images)
     first = images[names[0]]
@@ -146,12 +195,21 @@ def encode_video(
     require_encoder("libx265", "the hevc profile")
     workers = max(1, min(len(names), 2))  # x265 is threaded itself; 2 side by side
     with ThreadPoolExecutor(max_workers=workers) as pool:
-        coded = list(pool.map(lambda name: encode_still(images[name], timeline.fps, crf), names))
-    if len({still.parameter_sets for still in coded}) != 1:
+        found = pool.map(lambda name: encode_still(images[name], timeline.fps, crf, probes), names)
+        coded = dict(zip(names, found, strict=True))
+    for name, each in coded.items():
+        if each.error > each.allowed:
+            message = (
+                f"{name}: decoded greys stray {each.error:.1f}/255 from the image even at"
+                f" crf {each.crf:g}; use --profile exact"
+            )
+            raise OutputError(message)
+    stills = {name: each.still for name, each in coded.items()}
+    if len({still.parameter_sets for still in stills.values()}) != 1:
         message = "x265 gave the images different parameter sets; cannot join them"
         raise InternalError(message)
-    check_repeats(coded)
-    return HevcVideo(dict(zip(names, coded, strict=True)), timeline, timecode)
+    check_repeats(list(stills.values()))
+    return HevcVideo(stills, timeline, timecode, crf, coded)
 
 
 def mux_command(path: Path, video: HevcVideo) -> list[str]:

@@ -78,6 +78,7 @@ from afterimage_video.output.export.mp4_probes import (
     MAX_GREY_ERROR,
     allowed_error,
     crf_steps,
+    lowered_crf_note,
     probe_error,
 )
 from afterimage_video.output.ffmpeg.encoders import quiet_ffmpeg, raw_frames
@@ -376,13 +377,7 @@ class Mp4Video:
         """A line for every image coded at a lower crf than asked, and why; one for a level
         that few decoders take."""
         crfs = tuple(
-            f"{name}: coded at crf {crf:g} instead of {self.options.crf:g}, so that every cell"
-            f" centre decodes within {self.stills[name].allowed:g}/255 of its"
-            + (
-                " grey"
-                if self.stills[name].allowed == MAX_GREY_ERROR
-                else " colour in each channel"
-            )
+            lowered_crf_note(name, crf, self.options.crf, self.stills[name].allowed)
             for name, crf in self.crfs.items()
             if crf != self.options.crf
         )
