@@ -175,3 +175,10 @@ def test_every_declared_dependency_is_imported_by_the_package() -> None:
         for distribution in providers.get(module, [])
     }
     assert declared - imported == set(USED_THROUGH_ANOTHER)
+
+
+def test_ci_runs_the_sweep_that_make_test_leaves_out() -> None:
+    makefile = (ROOT / "Makefile").read_text(encoding="utf-8")
+    ci = (ROOT / ".ci" / "run").read_text(encoding="utf-8").splitlines()
+    assert '-m "not sweep"' in makefile and "-m sweep" in makefile
+    assert ci.index("make test") < ci.index("make test-sweep")
