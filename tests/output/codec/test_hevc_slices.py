@@ -24,7 +24,7 @@ FPS = Fraction(30)
 def x265_still(width: int, height: int, seed: int = 3) -> hevc.HevcStill:
     rng = np.random.default_rng(seed)
     image = rng.integers(0, 256, (height, width, 3), dtype=np.uint8)
-    return encode_still(image, FPS, 18.0)
+    return encode_still(image, FPS, 18.0).still
 
 
 @pytest.fixture(scope="module")
