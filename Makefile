@@ -26,7 +26,7 @@ PLUGIN_INSTALLED := $(PLUGIN)/node_modules/.installed-by-npm-ci
 NODE_BIN := node_modules/.bin
 NPM_INSTALLED := node_modules/.installed-by-npm-ci
 
-.PHONY: test test-sweep test-latest checks videos lock lock-upgrade gallery vendor clean
+.PHONY: test test-sweep test-latest checks python-checks js-checks videos lock lock-upgrade gallery vendor clean
 
 $(NPM_INSTALLED): package-lock.json package.json
 	npm ci --no-audit --no-fund --loglevel=error
@@ -61,12 +61,19 @@ test-latest: $(UV)
 	$(UV) pip install --python .venv-latest --upgrade --editable . --group dev
 	$(MAKE) --no-print-directory checks BIN=.venv-latest/bin
 
+# The Python and the JavaScript checks side by side (each is mostly one process: mypy on
+# one core, npm ci, ESLint and tsc on the other), then pytest on every core.
 checks:
 	sh tools/ensure-test-tools
+	$(MAKE) --no-print-directory -j2 --output-sync=target python-checks js-checks BIN=$(BIN)
+	$(BIN)/pytest -q -n auto -m "not sweep"
+
+python-checks:
 	$(BIN)/ruff check $(LINTED)
 	$(BIN)/ruff format --check $(LINTED)
 	$(BIN)/mypy afterimage_video
-	$(MAKE) --no-print-directory $(NPM_INSTALLED) $(PLUGIN_INSTALLED)
+
+js-checks: $(NPM_INSTALLED) $(PLUGIN_INSTALLED)
 	$(NODE_BIN)/eslint --max-warnings 0 $(JS_LINTED)
 	$(NODE_BIN)/tsc --project tsconfig.json
 	$(NODE_BIN)/tsc --project js/plugin-afterimage/tsconfig.json
@@ -74,7 +81,6 @@ checks:
 	$(NODE_BIN)/tsc --project tsconfig.study-experiment.json
 	node --test --test-reporter=dot $(NODE_TESTS)
 	cd $(PLUGIN) && npm test --silent
-	$(BIN)/pytest -q -n auto -m "not sweep"
 
 # Every preset in presets/ into videos/ (clip + manifest), two at a time; presets whose
 # output is up to date with their content (and the code) are skipped. The package alone:

@@ -121,15 +121,20 @@ def test_the_lock_pins_every_dependency_and_tool_the_project_names() -> None:
         assert re.fullmatch(r"\d+(\.\d+)*", locked[name]), requirement
 
 
+CHECK_RECIPES = ("python-checks", "js-checks", "checks")  # in the order they run their tools
+
+
 def make_checks() -> list[str]:
-    """The commands of the Makefile's `checks` recipe, as run in the virtualenv and with
-    the npm packages of node_modules/."""
+    """The commands of the Makefile's checks (python-checks, js-checks, then checks's
+    pytest), as run in the virtualenv and with the npm packages of node_modules/."""
     makefile = (ROOT / "Makefile").read_text(encoding="utf-8")
     linted = re.search(r"^LINTED := (.+)$", makefile, re.MULTILINE)
     js_linted = re.search(r"^JS_LINTED := (.+)$", makefile, re.MULTILINE)
-    recipe = re.search(r"^checks:\n((?:\t.+\n)+)", makefile, re.MULTILINE)
-    assert linted and js_linted and recipe
-    lines = [line.strip() for line in recipe.group(1).splitlines()]
+    recipes = [
+        re.search(rf"^{name}:.*\n((?:\t.+\n)+)", makefile, re.MULTILINE) for name in CHECK_RECIPES
+    ]
+    assert linted and js_linted and all(recipes)
+    lines = [line.strip() for recipe in recipes if recipe for line in recipe.group(1).splitlines()]
     return [
         line.replace("$(BIN)/", ".venv/bin/")
         .replace("$(NODE_BIN)/", "node_modules/.bin/")
