@@ -46,7 +46,7 @@ test: $(UV)
 	$(SYNC)
 	$(MAKE) --no-print-directory checks BIN=$(VENV)/bin
 
-# The sweeps' costliest cases (marked sweep: every profile at 8K UHD and at the largest size,
+# The sweeps' costliest cases (marked sweep: every profile at 4K, 8K UHD and the largest size,
 # every whole frame rate), minutes of encoding that make test leaves to this target; CI runs
 # both.
 test-sweep: $(UV)

@@ -41,8 +41,9 @@ SIZES = {
     "the largest": (MAX_SIDE, MAX_SIDE),
 }
 CHARTED = ("4K UHD", "8K UHD", "the largest")
-# The two sizes whose codecs take minutes in all: make test-sweep, which CI runs after make test.
-SWEPT_APART = ("8K UHD", "the largest")
+# The large sizes, whose codecs take minutes in all: make test-sweep, which CI runs after
+# make test (which codes the odd size and 1366 x 768 in every profile).
+SWEPT_APART = CHARTED
 RENDERED_AT_EVERY_SIZE = ("browser", "gif")
 # Each profile and the file it is written as (GIF and PNG sequences have no profile).
 OUTPUTS = {
