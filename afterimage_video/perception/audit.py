@@ -23,7 +23,7 @@ its bias nor its trigger is.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -247,16 +247,14 @@ def audit_text(audit: Audit, rules_name: str) -> str:
     return "\n".join(lines)
 
 
-def audit_document(audit: Audit) -> dict[str, Any]:
-    """The JSON of `audit --json`."""
+def score_document(score: float, ocr: str | None, recognisable: bool) -> dict[str, Any]:
+    """An image's (or a view's) score, reading and verdict, as `audit --json` gives them."""
+    return {"score": round(score, 4), "ocr": ocr, "recognisable": recognisable}
 
-    def image(verdict: ImageVerdict) -> dict[str, Any]:
-        return {
-            "score": round(verdict.score, 4),
-            "ocr": verdict.ocr,
-            "recognisable": verdict.recognisable,
-        }
 
+def verdicts_document(audit: Any, image: Callable[[Any, str], dict[str, Any]]) -> dict[str, Any]:
+    """The document of `audit --json`, grey or colour: the verdict, each target's with
+    `image(verdict, name)` for each of its images, the threshold and what OCR did."""
     return {
         "exclusive": audit.exclusive,
         "targets": [
@@ -264,13 +262,23 @@ def audit_document(audit: Audit) -> dict[str, Any]:
                 "target": verdict.target,
                 "exclusive": verdict.exclusive,
                 "leaking": list(verdict.leaking),
-                **{name: image(getattr(verdict, name)) for name in IMAGES},
+                **{name: image(verdict, name) for name in IMAGES},
             }
             for verdict in audit.targets
         ],
         "threshold": RECOGNISABLE_SCORE,
         "ocr": audit.ocr,
     }
+
+
+def audit_document(audit: Audit) -> dict[str, Any]:
+    """The JSON of `audit --json`."""
+
+    def image(verdict: TargetVerdict, name: str) -> dict[str, Any]:
+        seen: ImageVerdict = getattr(verdict, name)
+        return score_document(seen.score, seen.ocr, seen.recognisable)
+
+    return verdicts_document(audit, image)
 
 
 def audit_warnings(audit: Audit) -> tuple[str, ...]:

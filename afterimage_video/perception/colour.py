@@ -35,7 +35,9 @@ from afterimage_video.perception.audit import (
     _best_read,
     _word_box,
     ocr_variants,
+    score_document,
     shape_score,
+    verdicts_document,
 )
 from afterimage_video.perception.model import ModelParams, adapted, gain, onset
 from afterimage_video.perception.ocr import read_texts, same_word, tesseract_path
@@ -360,14 +362,11 @@ def colour_audit_text(audit: ColourAudit, rules_name: str) -> str:
 
 def colour_audit_document(audit: ColourAudit) -> dict[str, Any]:
     def view(found: ViewVerdict) -> dict[str, Any]:
-        return {
-            "score": round(found.score, 4),
-            "ocr": found.ocr,
-            "recognisable": found.recognisable,
-        }
+        return score_document(found.score, found.ocr, found.recognisable)
 
-    def image_document(found: ColourImageVerdict) -> dict[str, Any]:
+    def image(verdict: ColourTargetVerdict, name: str) -> dict[str, Any]:
         # The strongest view's score and reading under the grey audit's keys, then every view.
+        found = verdict.images[name]
         strongest = found.strongest
         return {
             **view(found.views[strongest]),
@@ -376,21 +375,7 @@ def colour_audit_document(audit: ColourAudit) -> dict[str, Any]:
             "views": {name: view(seen) for name, seen in found.views.items()},
         }
 
-    return {
-        "exclusive": audit.exclusive,
-        "views": list(audit.view_names),
-        "targets": [
-            {
-                "target": verdict.target,
-                "exclusive": verdict.exclusive,
-                "leaking": list(verdict.leaking),
-                **{image: image_document(verdict.images[image]) for image in IMAGES},
-            }
-            for verdict in audit.targets
-        ],
-        "threshold": RECOGNISABLE_SCORE,
-        "ocr": audit.ocr,
-    }
+    return {**verdicts_document(audit, image), "views": list(audit.view_names)}
 
 
 def colour_audit_warnings(audit: ColourAudit) -> tuple[str, ...]:
