@@ -47,6 +47,7 @@ from afterimage_video.perception.previews import (
     Seconds,
     Shown,
     rule_set_params,
+    screens_seen,
 )
 from afterimage_video.rendering.colour import cell_colours
 from afterimage_video.rendering.images import (
@@ -154,21 +155,16 @@ def colour_seen_frames(
     bias, _ = shown_channels(rendered)
     models = [rule_set_params(rules, params) for rules in channels.rules]
     adapted_bias = np.stack([adapted(bias[c], models[c], viewing) for c in range(3)])
-    bias_seconds: float | None = None
-    since = 0  # frames since the bias ended
-    for screen in screens:
-        if screen.adapts or bias_seconds is None:
-            yield from (screen.image for _ in range(screen.frames))
-            if screen.adapts:
-                bias_seconds, since = screen.frames / fps, 0
-            continue
-        shown = from_display(screen.image / 255.0, basis)
+
+    def after_bias(image: RGB, bias_seconds: float, frames: range) -> Iterator[RGB]:
+        shown = from_display(image / 255.0, basis)
         difference = shown - adapted_bias
-        for frame in range(since, since + screen.frames):
+        for frame in frames:
             weights = [gain(model, onset(bias_seconds, frame / fps)) for model in models]
             percept = shown + np.array(weights)[:, None, None] * difference
             yield percept_colour_rgb(percept, basis, crosshair)
-        since += screen.frames
+
+    return screens_seen(screens, fps, after_bias)
 
 
 def views(channels: Intensities, basis: str) -> dict[str, Intensities]:

@@ -256,6 +256,22 @@ def seen_frames(
     model = rule_set_params(rendered.settings.rules, params)
     adapted_bias = adapted(shown_bias(rendered), model, viewing)
     crosshair = rendered.settings.crosshair
+
+    def after_bias(image: RGB, bias_seconds: float, frames: range) -> Iterator[RGB]:
+        seen = Afterimage(image, adapted_bias, crosshair)
+        for frame in frames:
+            yield seen.at(gain(model, onset(bias_seconds, frame / fps)))
+
+    return screens_seen(screens, fps, after_bias)
+
+
+AfterBias = Callable[[RGB, float, range], Iterator[RGB]]
+
+
+def screens_seen(screens: Sequence[OnScreen], fps: float, after_bias: AfterBias) -> Iterator[RGB]:
+    """The frames of `screens` in order, as seen: each image as shown until a bias has been
+    seen, and the bias itself; after a bias, `after_bias(image, bias seconds, frames)`, the
+    frames counted from the bias's end (grey and colour alike)."""
     bias_seconds: float | None = None
     since = 0  # frames since the bias ended
     for screen in screens:
@@ -264,7 +280,5 @@ def seen_frames(
             if screen.adapts:
                 bias_seconds, since = screen.frames / fps, 0
             continue
-        seen = Afterimage(screen.image, adapted_bias, crosshair)
-        for frame in range(since, since + screen.frames):
-            yield seen.at(gain(model, onset(bias_seconds, frame / fps)))
+        yield from after_bias(screen.image, bias_seconds, range(since, since + screen.frames))
         since += screen.frames
