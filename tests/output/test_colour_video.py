@@ -146,3 +146,25 @@ def test_a_colour_gif_reports_its_palette_merges(
     merges = json.loads(output.with_suffix(".json").read_text())["palette_merges"]["trigger-1"]
     assert merges["merged_count"] > 256 and len(merges["merged"]) == 64
     assert 0 < merges["largest_change"] < 64
+
+
+@pytest.mark.slow
+def test_the_colour_preview_video_shows_each_frame_as_seen_in_colour(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    seen = tmp_path / "seen.mp4"
+    extra = ["--preview", str(tmp_path / "previews"), "--preview-video", str(seen)]
+    # The paper's 20 s of bias, for an afterimage to see (after 0.2 s it is next to none).
+    video = render_to(tmp_path, "v.mp4", capsys, *extra, "--bias-seconds", "20", "--fps", "5")
+    frames, shown = rgb_frames(seen), rgb_frames(video)
+    assert len(frames) == len(shown) == 101  # 20 s of bias, 0.2 s of trigger, at 5 fps
+    bias, _ = stills(tmp_path)
+    preview = np.asarray(Image.open(tmp_path / "previews" / "preview-1.png").convert("RGB"))
+    where = centres(Geometry(WIDTH, HEIGHT, 25))
+    # The bias as shown; then, at the trigger's onset, the predicted afterimage (in colour),
+    # which is neither the bias nor the trigger. The preview video is coded frame by frame
+    # at the browser profile's crf, with no check of the centres of its own: 6/255.
+    assert np.abs(frames[0][where] - bias[where]).max() <= 6
+    assert np.abs(frames[100][where] - preview[where].astype(np.float64)).max() <= 6
+    assert np.any(preview[where][..., 0] != preview[where][..., 2])
+    assert np.abs(frames[100][where] - shown[100][where]).max() > 10
