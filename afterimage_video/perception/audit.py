@@ -25,7 +25,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -216,9 +216,19 @@ def _ocr_reads(
             variants = ocr_variants(images[index][name], box, square)
             pages += variants
             owners += [(index, name)] * len(variants)
-    texts = read_texts(pages, tesseract)
-    grouped: dict[tuple[int, str], list[str]] = {}
-    for owner, text in zip(owners, texts, strict=True):
+    return best_reads(pages, owners, words, tesseract)
+
+
+Owner = TypeVar("Owner", bound=tuple[Any, ...])
+
+
+def best_reads(
+    pages: Sequence[Grey], owners: Sequence[Owner], words: Sequence[str | None], tesseract: str
+) -> dict[Owner, str]:
+    """Tesseract's best read of each owner's pages (an owner: a tuple whose first item is the
+    index of the target whose word its pages should read), all pages read in one run."""
+    grouped: dict[Owner, list[str]] = {}
+    for owner, text in zip(owners, read_texts(pages, tesseract), strict=True):
         grouped.setdefault(owner, []).append(text)
     return {owner: _best_read(found, words[owner[0]] or "") for owner, found in grouped.items()}
 

@@ -32,15 +32,15 @@ from afterimage_video.arrays import RGB, Grey, Intensities
 from afterimage_video.channels import from_display, luminance, opponent, to_display
 from afterimage_video.perception.audit import (
     RECOGNISABLE_SCORE,
-    _best_read,
     _word_box,
+    best_reads,
     ocr_variants,
     score_document,
     shape_score,
     verdicts_document,
 )
 from afterimage_video.perception.model import ModelParams, adapted, gain, onset
-from afterimage_video.perception.ocr import read_texts, same_word, tesseract_path
+from afterimage_video.perception.ocr import same_word, tesseract_path
 from afterimage_video.perception.previews import (
     Fading,
     OnScreen,
@@ -319,11 +319,7 @@ def _reads(
                 variants = ocr_variants(per_target[index][image][view], box, square)
                 pages += variants
                 owners += [(index, image, view)] * len(variants)
-    texts = read_texts(pages, tesseract)
-    grouped: dict[tuple[int, str, str], list[str]] = {}
-    for owner, text in zip(owners, texts, strict=True):
-        grouped.setdefault(owner, []).append(text)
-    return {owner: _best_read(found, words[owner[0]] or "") for owner, found in grouped.items()}
+    return best_reads(pages, owners, words, tesseract)
 
 
 def _verdict_text(verdict: ColourTargetVerdict) -> str:
