@@ -294,8 +294,13 @@ def audit_document(audit: Audit) -> dict[str, Any]:
 def audit_warnings(audit: Audit) -> tuple[str, ...]:
     """One line for each target that is not exclusive, for `render --audit`, and one for
     OCR skipped (the scores alone then decided)."""
+    return verdict_warnings(audit, _verdict_text)
+
+
+def verdict_warnings(audit: Any, verdict_text: Callable[[Any], str]) -> tuple[str, ...]:
+    """audit_warnings for a grey or a colour audit, each verdict said by `verdict_text`."""
     warnings = tuple(
-        f"{verdict.target}: {_verdict_text(verdict)}"
+        f"{verdict.target}: {verdict_text(verdict)}"
         for verdict in audit.targets
         if not verdict.exclusive
     )

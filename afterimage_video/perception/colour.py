@@ -37,6 +37,7 @@ from afterimage_video.perception.audit import (
     ocr_variants,
     score_document,
     shape_score,
+    verdict_warnings,
     verdicts_document,
 )
 from afterimage_video.perception.model import ModelParams, adapted, gain, onset
@@ -371,11 +372,4 @@ def colour_audit_document(audit: ColourAudit) -> dict[str, Any]:
 
 
 def colour_audit_warnings(audit: ColourAudit) -> tuple[str, ...]:
-    warnings = tuple(
-        f"{verdict.target}: {_verdict_text(verdict)}"
-        for verdict in audit.targets
-        if not verdict.exclusive
-    )
-    if audit.ocr.startswith("skipped"):
-        warnings += (f"OCR {audit.ocr}; the scores alone decided",)
-    return warnings
+    return verdict_warnings(audit, _verdict_text)
