@@ -3,16 +3,18 @@
     .venv/bin/python bench/studio.py [--changes 40] [--large-changes 8]
 
 Starts `afterimage-video studio` on a free port of 127.0.0.1 (as a user does), opens it
-in Debian's chromium through Playwright and changes one input at a time (the seed, a
-new value each time, so that every change renders the bias, trigger and predicted
-afterimage anew, and the audit's scores), waiting for `afterimageStudio.set()` to
-resolve, that is for the new images to be decoded and on screen. The time of each is
-the page's own `last_update_ms`: from the change to the frame after the images showed.
-Measured: 800 x 600, f6, "hello" (the paper's size), and 3840 x 2160, f6, "hello". The
-first change of each is left out (it loads what the rest reuse), and the server's own
-share (`server_ms`: render, percepts, audit, PNGs) is printed beside it, with the processor
-time it took (all its threads), which a busy machine does not stretch as it stretches the
-wall clock. OCR (tesseract)
+in Debian's chromium through Playwright and changes one input at a time: the seed, a new
+value each time, so that every change renders the bias, trigger and predicted afterimage
+anew, and the audit's scores. The value is put in the #seed field and the field's "input"
+event sent, as the last key typed into it sends it; the next change follows as soon as
+the page reports "ready" (a MutationObserver, so that no polling loads the page). The time
+of each is the page's own `last_update_ms`: from the input event to the frame after the new
+images were decoded and shown. Measured: 800 x 600, f6, "hello" (the paper's size), and
+3840 x 2160, f6, "hello"; at 800 x 600 also through `afterimageStudio.set()`, as scripts
+change settings, which also redraws the whole form. The first change of each is left out
+(it loads what the rest reuse), and the server's own share (`server_ms`: render, percepts,
+audit, PNGs) is printed beside it, with the processor time it took (all its threads),
+which a busy machine does not stretch as it stretches the wall clock. OCR (tesseract)
 follows an update once the settings rest; it is not part of the latency.
 """
 
@@ -59,20 +61,51 @@ def percentile(values: list[float], fraction: float) -> float:
     return ordered[min(len(ordered) - 1, round(fraction * (len(ordered) - 1)))]
 
 
-def measure(page: Page, size: str, changes: int) -> tuple[list[float], list[float], list[float]]:
-    """Latency and server time of `changes` seed changes at `size` (the first left out)."""
+# One change of the seed field, as typing its last key makes it; resolves with the page's
+# figures once the page is "ready" again (observed, not polled).
+TYPED = """async (seed) => {
+    const field = document.getElementById("seed");
+    const ready = new Promise((resolve) => {
+        const watch = new MutationObserver(() => {
+            if (document.body.dataset.state !== "ready") return;
+            watch.disconnect();
+            resolve(null);
+        });
+        watch.observe(document.body, { attributes: true, attributeFilter: ["data-state"] });
+    });
+    field.value = String(seed);
+    field.dispatchEvent(new Event("input", { bubbles: true }));
+    await ready;
+    const studio = window.afterimageStudio;
+    return [studio.last_update_ms, studio.last_server_ms, studio.last_server_cpu_ms];
+}"""
+SET = """async (settings) => {
+    await afterimageStudio.set(settings);
+    const studio = window.afterimageStudio;
+    return [studio.last_update_ms, studio.last_server_ms, studio.last_server_cpu_ms];
+}"""
+
+
+def measure(
+    page: Page, size: str, changes: int, through_set: bool = False
+) -> tuple[list[float], list[float], list[float]]:
+    """Latency and server time of `changes` seed changes at `size` (the first left out),
+    typed into the seed field or, `through_set`, given to afterimageStudio.set()."""
+    settings = {"title": "bench", "targets": [{"text": "hello"}], "rules": "f6", "size": size}
+    page.evaluate(SET, settings | {"seed": 999})
     latencies, server, cpu = [], [], []
     for change in range(changes + 1):
-        settings = {"title": "bench", "targets": [{"text": "hello"}], "rules": "f6"}
-        settings |= {"seed": 1000 + change, "size": size}
-        page.evaluate(f"afterimageStudio.set({settings!r})")
-        state = page.evaluate("afterimageStudio.state")
-        if state != "ready":
+        seed = 1000 + change + (50_000 if through_set else 0)
+        if through_set:
+            figures = page.evaluate(SET, settings | {"seed": seed})
+        else:
+            figures = page.evaluate(TYPED, seed)
+        if page.evaluate("afterimageStudio.state") != "ready":
             raise SystemExit(f"{size}: {page.evaluate('afterimageStudio.error')}")
         if change:
-            latencies.append(page.evaluate("afterimageStudio.last_update_ms"))
-            server.append(page.evaluate("afterimageStudio.last_server_ms"))
-            cpu.append(page.evaluate("afterimageStudio.last_server_cpu_ms"))
+            latencies.append(figures[0])
+            server.append(figures[1])
+            cpu.append(figures[2])
     return latencies, server, cpu
 
 
@@ -103,6 +136,7 @@ def main() -> None:
                 page.goto(url)
                 page.wait_for_function(READY, timeout=120_000)
                 report("800x600", *measure(page, "800x600", args.changes))
+                report("800x600 set()", *measure(page, "800x600", args.changes, True))
                 report("3840x2160", *measure(page, "3840x2160", args.large_changes))
                 browser.close()
         finally:

@@ -40,6 +40,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -169,29 +170,95 @@ COMPILED_FROM_PIXELS = 1_500_000
 
 def low_pass(image: Intensities, sigma: float) -> Intensities:
     """A separable Gaussian blur; pixels outside take the nearest edge pixel's value, as in the
-    paper's trigger blur (so a uniform image stays exactly uniform)."""
+    paper's trigger blur (so a uniform image stays exactly uniform).
+
+    An image drawn from cells (the bias) is made of runs of equal rows and of equal columns:
+    along such an axis the blur is taken from the runs' values (_spread_runs), a few products
+    a pixel where the taps are dozens, after the other axis's blur of one line a run.
+    """
     kernel = gaussian_kernel(sigma)
     out = np.asarray(image, dtype=np.float64)
     if len(kernel) == 1:
         return out.copy()
-    compiled = out.size >= COMPILED_FROM_PIXELS
-    blur_along = _compiled_pass if compiled else loop_pass
-    return blur_along(_down_columns(out, kernel, blur_along), kernel, 1)
+    blur_along = _compiled_pass if out.size >= COMPILED_FROM_PIXELS else loop_pass
+    starts = [_run_starts(out, axis) for axis in (0, 1)]
+    in_runs = [_few_runs(found, len(kernel)) for found in starts]
+    rows = np.flatnonzero(starts[0]) if in_runs[0] else slice(None)
+    columns = np.flatnonzero(starts[1]) if in_runs[1] else slice(None)
+    blurred = out[rows][:, columns]
+    for axis in (0, 1):
+        if in_runs[axis]:
+            blurred = _spread_runs(blurred, starts[axis], kernel, axis)
+        else:
+            blurred = blur_along(np.ascontiguousarray(blurred), kernel, axis)
+    return blurred
 
 
 Pass = Callable[[Intensities, Intensities, int], Intensities]
+Starts = np.ndarray[Any, np.dtype[np.bool_]]
 
 
-def _down_columns(image: Intensities, kernel: Intensities, blur_along: Pass) -> Intensities:
-    """The blur down the columns (axis 0). An image drawn from cells repeats each column m
-    times: a run of equal columns is blurred once and repeated, the same numbers for a
-    fraction of the work (a bias image at 4K: 154 columns for 3840)."""
-    differs = np.ones(image.shape[1], dtype=bool)
-    differs[1:] = (image[:, 1:] != image[:, :-1]).any(axis=0)
-    if differs.sum() * 2 > image.shape[1]:
-        return blur_along(image, kernel, 0)
-    distinct = blur_along(np.ascontiguousarray(image[:, differs]), kernel, 0)
-    return np.ascontiguousarray(distinct[:, np.cumsum(differs) - 1])
+def _run_starts(image: Intensities, axis: int) -> Starts:
+    """Where a run of equal rows (axis 0) or columns (axis 1) begins."""
+    lines = np.moveaxis(image, axis, 0)
+    starts = np.ones(lines.shape[0], dtype=bool)
+    starts[1:] = (lines[1:] != lines[:-1]).reshape(lines.shape[0] - 1, -1).any(axis=1)
+    return starts
+
+
+def _reach(starts: Starts, radius: int) -> tuple[np.ndarray[Any, Any], np.ndarray[Any, Any]]:
+    """The first and the last run that each pixel's blur window (radius either side) meets."""
+    run_of = np.cumsum(starts) - 1
+    pixels = np.arange(len(starts))
+    first = run_of[np.maximum(pixels - radius, 0)]
+    last = run_of[np.minimum(pixels + radius, len(starts) - 1)]
+    return first, last
+
+
+def _few_runs(starts: Starts, taps: int) -> bool:
+    """Whether the runs' blur (three operations a run in reach) costs less than the taps'
+    (two operations a tap)."""
+    first, last = _reach(starts, taps // 2)
+    return 3 * (int((last - first).max()) + 1) <= 2 * taps
+
+
+def _spread_runs(
+    values: Intensities, starts: Starts, kernel: Intensities, axis: int
+) -> Intensities:
+    """The blur along `axis` of the image whose runs (`starts`) hold `values`, a line a run.
+
+    A run covering pixels [begin, end) weighs on pixel x by the sum of the kernel's taps that
+    fall in it: a difference of the kernel's running sum. The first and last runs reach on
+    past the edges (edge pixels repeated), and a window wholly inside one run weighs 1
+    exactly, so that a cell's inside keeps its value to the last digit.
+    """
+    radius = len(kernel) // 2
+    length = len(starts)
+    begin = np.flatnonzero(starts)
+    end = np.append(begin[1:], length)
+    running = np.concatenate(([0.0], np.cumsum(kernel)))  # running[i]: the first i taps' sum
+    running[-1] = 1.0  # all the taps, exactly (their sum is 1 to within rounding)
+    pixels = np.arange(length)
+    first, last = _reach(starts, radius)
+
+    def taps_up_to(offset: np.ndarray[Any, Any]) -> Intensities:
+        """The sum of the taps at offsets from -radius up to `offset` from the pixel."""
+        taken: Intensities = running[np.clip(offset + radius + 1, 0, len(kernel))]
+        return taken
+
+    shape = [1, 1]
+    shape[axis] = length
+    blurred = np.zeros((*values.shape[:axis], length, *values.shape[axis + 1 :]))
+    term = np.empty_like(blurred)
+    for step in range(int((last - first).max()) + 1):
+        run = np.minimum(first + step, len(begin) - 1)
+        upper = np.where(run == len(begin) - 1, radius, end[run] - 1 - pixels)
+        lower = np.where(run == 0, -radius - 1, begin[run] - 1 - pixels)
+        weight = np.where(first + step <= last, taps_up_to(upper) - taps_up_to(lower), 0.0)
+        np.take(values, run, axis=axis, out=term, mode="clip")  # in range: unbuffered
+        term *= weight.reshape(shape)
+        blurred += term
+    return blurred
 
 
 def loop_pass(image: Intensities, kernel: Intensities, axis: int) -> Intensities:

@@ -23,6 +23,7 @@ from afterimage_video.rendering.images import (
     Crosshair,
     blurred_cells,
     cells_to_pixels,
+    grey_but_the_crosshair,
     paint_crosshair,
     to_greys,
 )
@@ -134,7 +135,9 @@ class Afterimage:
 
     def __init__(self, image: RGB, adapted_bias: Intensities, crosshair: Crosshair) -> None:
         red = image[..., 0]
-        self.grey = bool((red == image[..., 1]).all() and (red == image[..., 2]).all())
+        # The crosshair (green) is drawn back on top: a grey render's images are worked in
+        # one channel, a third of the arithmetic, to the same pixels.
+        self.grey = grey_but_the_crosshair(image, crosshair)
         self.image, self.crosshair = image, crosshair
         source = red if self.grey else image
         bias = adapted_bias if self.grey else adapted_bias[..., np.newaxis]

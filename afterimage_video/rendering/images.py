@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from afterimage_video.arrays import RGB, Grey, Grid, Intensities
+from afterimage_video.arrays import RGB, Grey, Grid, Intensities, Mask
 from afterimage_video.errors import InputError
 from afterimage_video.grid import Geometry
 
@@ -192,9 +192,14 @@ def draw_crosshair(image: RGB, crosshair: Crosshair) -> RGB:
     return paint_crosshair(image.copy(), crosshair)
 
 
-def paint_crosshair(out: RGB, crosshair: Crosshair) -> RGB:
-    """The crosshair drawn into `out` itself (an image of one's own), which is returned."""
-    height, width = out.shape[:2]
+Region = tuple[slice, slice]
+
+
+def crosshair_regions(
+    height: int, width: int, crosshair: Crosshair
+) -> tuple[tuple[Region, tuple[int, int, int]], ...]:
+    """The crosshair's rectangles on an image of this size, each with its colour, in the
+    order they are drawn: the black frames of both bars, then the hairlines over them."""
     cx, cy = width // 2, height // 2
     start = -(crosshair.hairline_length // 2)
     stop = start + crosshair.hairline_length  # one past the hairline's last pixel
@@ -203,16 +208,43 @@ def paint_crosshair(out: RGB, crosshair: Crosshair) -> RGB:
         (cy - e, cy + e + 1, cx + start - e, cx + stop + e),  # horizontal bar
         (cy + start - e, cy + stop + e, cx - e, cx + e + 1),  # vertical bar
     )
-    for top, bottom, left, right in frames:
-        out[max(top, 0) : max(bottom, 0), max(left, 0) : max(right, 0)] = crosshair.edge_colour
     hairlines = (
         (cy, cy + 1, cx + start, cx + stop),
         (cy + start, cy + stop, cx, cx + 1),
     )
-    for top, bottom, left, right in hairlines:
-        region = (slice(max(top, 0), max(bottom, 0)), slice(max(left, 0), max(right, 0)))
-        out[region] = crosshair.hairline_colour
+
+    def region(top: int, bottom: int, left: int, right: int) -> Region:
+        return slice(max(top, 0), max(bottom, 0)), slice(max(left, 0), max(right, 0))
+
+    return tuple((region(*box), crosshair.edge_colour) for box in frames) + tuple(
+        (region(*box), crosshair.hairline_colour) for box in hairlines
+    )
+
+
+def paint_crosshair(out: RGB, crosshair: Crosshair) -> RGB:
+    """The crosshair drawn into `out` itself (an image of one's own), which is returned."""
+    height, width = out.shape[:2]
+    for region, colour in crosshair_regions(height, width, crosshair):
+        out[region] = colour
     return out
+
+
+def crosshair_pixels(height: int, width: int, crosshair: Crosshair) -> Mask:
+    """True where the crosshair is drawn on an image of this size."""
+    mask = np.zeros((height, width), dtype=bool)
+    for region, _ in crosshair_regions(height, width, crosshair):
+        mask[region] = True
+    return mask
+
+
+def grey_but_the_crosshair(image: RGB, crosshair: Crosshair) -> bool:
+    """Whether every pixel but the crosshair's (green) is grey: a grey render's image."""
+    red = image[..., 0]
+    grey = (red == image[..., 1]) & (red == image[..., 2])
+    height, width = grey.shape
+    for region, _ in crosshair_regions(height, width, crosshair):
+        grey[region] = True
+    return bool(grey.all())
 
 
 def bias_image(bias: Intensities, geometry: Geometry, crosshair: Crosshair) -> RGB:

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import base64
 import hashlib
-import io
 import json
 import re
 import threading
@@ -24,12 +23,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
 from PIL import Image
 
 from afterimage_video.api.cache import Kept, RenderCache
 from afterimage_video.api.sequence import Sequence
 from afterimage_video.arrays import RGB
 from afterimage_video.errors import AfterimageError, InputError
+from afterimage_video.studio.png import png_bytes
 from afterimage_video.studio.workspace import FILES, Workspace
 
 if TYPE_CHECKING:
@@ -61,16 +62,13 @@ def shown_scale(width: int) -> int:
 
 
 def studio_png(image: RGB) -> bytes:
-    """The image as the page shows it: a PNG, lightly compressed; an image wider than
-    DISPLAY_WIDTH shrunk by a whole factor (box means), a quarter of the bytes at 4K.
+    """The image as the page shows it: a PNG, made quickly (studio/png.py); an image wider
+    than DISPLAY_WIDTH shrunk by a whole factor (box means), a quarter of the bytes at 4K.
     Play and the exports show and write every pixel."""
-    picture = Image.fromarray(image, mode="RGB")
-    scale = shown_scale(picture.width)
+    scale = shown_scale(image.shape[1])
     if scale > 1:
-        picture = picture.reduce(scale)
-    buffer = io.BytesIO()
-    picture.save(buffer, format="PNG", compress_level=1)
-    return buffer.getvalue()
+        image = np.asarray(Image.fromarray(image, mode="RGB").reduce(scale))
+    return png_bytes(image)
 
 
 def _file_names(settings: Mapping[str, Any]) -> list[tuple[str, str]]:

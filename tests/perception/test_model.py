@@ -213,15 +213,34 @@ def test_images_of_two_sizes_are_refused() -> None:
         percept(np.zeros((2, 3)), np.zeros((3, 2)), ModelParams(), Timing())
 
 
-@pytest.mark.parametrize("rows, columns", [(300, 400), (1300, 1200)])  # the loop; compiled
-def test_the_low_pass_of_an_image_of_cells_blurs_each_run_of_columns_once(
-    rows: int, columns: int
+@pytest.mark.parametrize(
+    "rows, columns, square, offset",
+    [(300, 400, 25, 0), (1300, 1200, 25, 7), (61, 83, 7, 3), (600, 800, 1, 0)],
+)
+def test_the_low_pass_of_an_image_of_cells_is_the_blur_of_every_pixel(
+    rows: int, columns: int, square: int, offset: int
 ) -> None:
-    cells = np.random.default_rng(6).random((rows // 25 + 1, columns // 25 + 1))
-    image = np.repeat(np.repeat(cells, 25, axis=0), 25, axis=1)[:rows, :columns]
+    cells = np.random.default_rng(6).random((rows // square + 2, columns // square + 2))
+    blocks = np.repeat(np.repeat(cells, square, axis=0), square, axis=1)
+    image = np.ascontiguousarray(blocks[offset : offset + rows, offset : offset + columns])
     kernel = gaussian_kernel(4.04)
-    if image.size >= COMPILED_FROM_PIXELS:
-        every_column = compiled_low_pass(image, kernel)
-    else:
-        every_column = loop_pass(loop_pass(image, kernel, 0), kernel, 1)
-    assert np.array_equal(low_pass(image, 4.04), every_column)  # the same numbers
+    every_pixel = loop_pass(loop_pass(image, kernel, 0), kernel, 1)
+    blurred = low_pass(image, 4.04)
+    assert blurred.shape == image.shape
+    assert np.abs(blurred - every_pixel).max() < 1e-12  # 1/510 would move a grey
+    # Where the whole window lies inside one cell, the cell's value to the last digit.
+    radius = len(kernel) // 2
+    top = (square - offset) % square if offset else 0
+    inside = slice(top + radius, top + square - radius)
+    if square > 2 * radius:
+        assert np.array_equal(blurred[inside, inside], image[inside, inside])
+
+
+def test_the_low_pass_of_a_step_reaches_past_the_edges_as_the_edge_pixels() -> None:
+    """The runs' blur repeats the edge pixels, as the loop's padding does."""
+    image = np.zeros((40, 60))
+    image[:, :3] = 1.0  # a run of columns at the very edge, narrower than the kernel
+    image[37:, :] = 0.25
+    kernel = gaussian_kernel(4.04)
+    every_pixel = loop_pass(loop_pass(image, kernel, 0), kernel, 1)
+    assert np.abs(low_pass(image, 4.04) - every_pixel).max() < 1e-12

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import base64
 import io
 import json
 import subprocess
@@ -257,3 +258,33 @@ def test_the_colour_fields_turn_colour_on_and_show_a_presets_colour(page: Page) 
     assert page.evaluate("afterimageStudio.error") is None
     assert page.input_value("#channel-rules") == "f6,f3,f6"
     assert page.input_value("#channels") == "lms" and page.input_value("#rules") == "f6"
+
+
+def test_chromium_shows_every_image_with_the_greys_of_the_render(page: Page) -> None:
+    """The page's PNGs (grey, indexed or RGB) as Chromium decodes them, read back from a
+    canvas: the very pixels of the images, no grey shifted by a decoder or a colour step."""
+    settings = {"title": "t", "targets": [{"text": "hello"}], "rules": "f6", "seed": 11}
+    page.evaluate(f"afterimageStudio.set({json.dumps(settings)})")
+    read_back = """(id) => {
+        const img = document.getElementById(id);
+        const canvas = document.createElement("canvas");
+        canvas.width = img.naturalWidth;
+        canvas.height = img.naturalHeight;
+        const context = canvas.getContext("2d");
+        context.drawImage(img, 0, 0);
+        const bytes = context.getImageData(0, 0, canvas.width, canvas.height).data;
+        let text = "";  // as base64: a list of millions of numbers is slow to pass back
+        for (let start = 0; start < bytes.length; start += 0x8000)
+            text += String.fromCharCode(...bytes.subarray(start, start + 0x8000));
+        return btoa(text);
+    }"""
+    from afterimage_video.api.sequence import Sequence
+
+    seq = Sequence(settings, Path("."))
+    expected = {"bias": seq.bias, "trigger-1": seq.triggers[0], "target-1": seq.targets[0]}
+    expected["preview-1"] = seq.previews[0]
+    for name, image in expected.items():
+        rgba = np.frombuffer(base64.b64decode(page.evaluate(read_back, name)), dtype=np.uint8)
+        shown = rgba.reshape(image.shape[0], image.shape[1], 4)
+        assert np.array_equal(shown[..., :3], image), name
+        assert (shown[..., 3] == 255).all(), name

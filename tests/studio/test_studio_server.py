@@ -269,7 +269,9 @@ def test_an_exported_preset_renders_as_the_studio_showed_it(studio: Studio, tmp_
     for name in ("bias", "trigger-1", "trigger-2", "target-1", "target-2"):
         png = studio.request("GET", shown[name], headers=studio.own_headers())[1]
         by_render = np.asarray(Image.open(stills / f"{name}.png"))
-        assert np.array_equal(np.asarray(Image.open(io.BytesIO(png))), by_render), name
+        # The page's PNG is grey or indexed where it may be: the same pixels.
+        shown_pixels = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+        assert np.array_equal(shown_pixels, by_render), name
     from afterimage_video.api.sequence import Sequence
 
     through_api = tmp_path / "api"

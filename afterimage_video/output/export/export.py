@@ -46,7 +46,7 @@ from afterimage_video.output.writers.pngseq import (
     sequence_folder,
     write_staged,
 )
-from afterimage_video.rendering.images import Crosshair, draw_crosshair
+from afterimage_video.rendering.images import Crosshair, crosshair_pixels
 from afterimage_video.rendering.pipeline import Rendered, RenderSettings, render
 from afterimage_video.shapes.target import PatternTarget, TargetSpec, TextTarget, target_files
 
@@ -100,26 +100,8 @@ def cell_centre_mask(geometry: Geometry) -> Mask:
 
 
 def crosshair_mask(geometry: Geometry, crosshair: Crosshair) -> Mask:
-    """True where the crosshair is drawn, found by drawing it on black and on white.
-
-    It is drawn on a small canvas around the centre (its reach, and a margin),
-    not on two whole images: at 4K that is the difference between a blink and a
-    third of a second.
-    """
-    reach = crosshair.hairline_length + crosshair.edge + 2
-    canvas = (2 * reach, 2 * reach, 3)
-    drawn = np.zeros(canvas[:2], dtype=bool)
-    for fill in (0, 255):
-        blank = np.full(canvas, fill, dtype=np.uint8)
-        drawn |= (draw_crosshair(blank, crosshair) != blank).any(axis=2)
-    # The canvas centre (reach, reach) lands on the image centre; cut to the image.
-    mask = np.zeros((geometry.height, geometry.width), dtype=bool)
-    cx, cy = geometry.centre
-    left, top = cx - reach, cy - reach
-    x0, y0 = max(left, 0), max(top, 0)
-    x1, y1 = min(left + canvas[1], geometry.width), min(top + canvas[0], geometry.height)
-    mask[y0:y1, x0:x1] = drawn[y0 - top : y1 - top, x0 - left : x1 - left]
-    return mask
+    """True where the crosshair is drawn."""
+    return crosshair_pixels(geometry.height, geometry.width, crosshair)
 
 
 def _outputs_named(
