@@ -44,7 +44,7 @@ from typing import Any
 
 import numpy as np
 
-from afterimage_video.arrays import Intensities
+from afterimage_video.arrays import Intensities, Mask
 from afterimage_video.errors import InputError
 from afterimage_video.rendering.viewing import CM_PER_INCH, PAPER_DISTANCE_CM, PAPER_DPI, Viewing
 
@@ -195,10 +195,9 @@ def low_pass(image: Intensities, sigma: float) -> Intensities:
 
 
 Pass = Callable[[Intensities, Intensities, int], Intensities]
-Starts = np.ndarray[Any, np.dtype[np.bool_]]
 
 
-def _run_starts(image: Intensities, axis: int) -> Starts:
+def _run_starts(image: Intensities, axis: int) -> Mask:
     """Where a run of equal rows (axis 0) or columns (axis 1) begins."""
     lines = np.moveaxis(image, axis, 0)
     starts = np.ones(lines.shape[0], dtype=bool)
@@ -206,7 +205,7 @@ def _run_starts(image: Intensities, axis: int) -> Starts:
     return starts
 
 
-def _reach(starts: Starts, radius: int) -> tuple[np.ndarray[Any, Any], np.ndarray[Any, Any]]:
+def _reach(starts: Mask, radius: int) -> tuple[np.ndarray[Any, Any], np.ndarray[Any, Any]]:
     """The first and the last run that each pixel's blur window (radius either side) meets."""
     run_of = np.cumsum(starts) - 1
     pixels = np.arange(len(starts))
@@ -215,16 +214,14 @@ def _reach(starts: Starts, radius: int) -> tuple[np.ndarray[Any, Any], np.ndarra
     return first, last
 
 
-def _few_runs(starts: Starts, taps: int) -> bool:
+def _few_runs(starts: Mask, taps: int) -> bool:
     """Whether the runs' blur (three operations a run in reach) costs less than the taps'
     (two operations a tap)."""
     first, last = _reach(starts, taps // 2)
     return 3 * (int((last - first).max()) + 1) <= 2 * taps
 
 
-def _spread_runs(
-    values: Intensities, starts: Starts, kernel: Intensities, axis: int
-) -> Intensities:
+def _spread_runs(values: Intensities, starts: Mask, kernel: Intensities, axis: int) -> Intensities:
     """The blur along `axis` of the image whose runs (`starts`) hold `values`, a line a run.
 
     A run covering pixels [begin, end) weighs on pixel x by the sum of the kernel's taps that

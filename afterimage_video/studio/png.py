@@ -29,15 +29,13 @@ PALETTE_SIZE = 256  # the most entries an 8-bit palette holds
 # Past this share of pixels that are not grey, an image is taken to be in colour (RGB).
 COLOURED_SHARE = 0.01
 
-Bytes2D = np.ndarray[tuple[int, int], np.dtype[np.uint8]]
-
 
 def chunk(kind: bytes, data: bytes) -> bytes:
     """A PNG chunk: length, type, data, and the CRC-32 of type and data."""
     return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
 
 
-def up_filtered(rows: Bytes2D) -> bytes:
+def up_filtered(rows: Grey) -> bytes:
     """The scanlines, each led by its filter byte: the first row as it is (nothing above
     it), every other less the row above, modulo 256."""
     filtered = np.empty((rows.shape[0], rows.shape[1] + 1), dtype=np.uint8)
@@ -65,7 +63,7 @@ def indexed(image: RGB, coloured: np.ndarray[Any, Any]) -> tuple[Grey, RGB] | No
     return red, palette
 
 
-def _png(rows: Bytes2D, width: int, colour: int, palette: RGB | None = None) -> bytes:
+def _png(rows: Grey, width: int, colour: int, palette: RGB | None = None) -> bytes:
     header = struct.pack(">IIBBBBB", width, rows.shape[0], 8, colour, 0, 0, 0)
     chunks = [chunk(b"IHDR", header)]
     if palette is not None:
