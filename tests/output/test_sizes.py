@@ -195,19 +195,23 @@ def test_dnxhr_codes_a_size_that_is_not_whole_macroblocks(width: int, height: in
 
 
 # HEVC: every even width modulo 8 (x265's smallest block) at heights likewise, a rendered
-# checkerboard, whose P copies drifted at 18x16, 258x122 and 1002x600.
-HEVC_SIZES = [(16 + 2 * k, 16 + 2 * (3 - k % 4)) for k in range(8)] + [(258, 122), (1002, 600)]
+# checkerboard, whose P copies drifted at 18x16, 258x122 and 1002x600. The largest in squares
+# of 8: squares of 4 make x265 code it four times, down to crf 6, to keep its greys.
+HEVC_SIZES = [(16 + 2 * k, 16 + 2 * (3 - k % 4), 4) for k in range(8)]
+HEVC_SIZES += [(258, 122, 4), (1002, 600, 8)]
 
 
-@pytest.mark.parametrize(("width", "height"), HEVC_SIZES)
+@pytest.mark.parametrize(("width", "height", "square"), HEVC_SIZES)
 def test_hevc_repeats_its_frames_exactly_at_every_even_size(
     run_cli,  # type: ignore[no-untyped-def]
     tmp_path: Path,
     width: int,
     height: int,
+    square: int,
 ) -> None:
     out = tmp_path / "v.mp4"
-    args = ["render", "--pattern", "checkerboard", "--square", "4", "--blur", "1", *TIMING]
+    args = ["render", "--pattern", "checkerboard", "--square", str(square), "--blur", "1"]
+    args += TIMING
     status, _, err = run_cli(*args, "--size", f"{width}x{height}", "--profile", "hevc", "-o", out)
     assert status == 0, err
     stream = video_stream(out, "-count_frames")

@@ -22,7 +22,7 @@ from afterimage_video.web.calibration import CalibrationRequest, CalibrationTimi
 
 pytestmark = pytest.mark.slow
 
-QUICK = CalibrationTiming(Fraction(1, 10), Fraction(1, 10), Fraction(1, 20))
+QUICK = CalibrationTiming(Fraction(1, 30), Fraction(1, 30), Fraction(1, 60))
 
 
 def write_page(folder: Path, rules: str, viewing: Viewing | None = None) -> Path:
