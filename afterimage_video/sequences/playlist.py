@@ -56,7 +56,12 @@ from afterimage_video.program import package_version
 from afterimage_video.rendering.pipeline import RenderSettings, render
 from afterimage_video.rendering.viewing import PAPER_DISTANCE_CM, PAPER_DPI, Viewing
 from afterimage_video.sequences.catalogue import find_preset
-from afterimage_video.sequences.options import displayed_options, render_settings, video_request
+from afterimage_video.sequences.options import (
+    display_notes,
+    displayed_options,
+    render_settings,
+    video_request,
+)
 from afterimage_video.sequences.presets import load_preset, preset_inputs
 from afterimage_video.sourcefile import read_toml, stands_at
 
@@ -289,6 +294,7 @@ def render_playlist(
         entries.append(
             {"preset": str(item.preset), "plays": item.plays, "first_frame": start}
             | {"frame_count": frames}
+            | dict(request.extra)  # its viewing and display, as render's manifest has them
         )
         segments += shifted
         images |= done.images
@@ -313,7 +319,7 @@ def render_playlist(
     if delivered.writer is not None:
         outputs[output] = delivered.writer
     write_staged(outputs, delivered.staged)
-    return delivered.notes
+    return playlist_notes(playlist) + tuple(delivered.notes)
 
 
 def _manifest(
@@ -344,6 +350,17 @@ def _manifest(
             for s in timeline.segments
         ],
     }
+
+
+def playlist_notes(playlist: Playlist) -> tuple[str, ...]:
+    """What render says of each item's display and viewing, the items named: one line for
+    each different note, with every item it is about."""
+    about: dict[str, list[str]] = {}
+    for index, item in enumerate(playlist.items, 1):
+        options = displayed_options(load_preset(item.preset).options)
+        for note in display_notes(options):
+            about.setdefault(note, []).append(f"items[{index}] ({item.preset.name})")
+    return tuple(f"{', '.join(items)}: {note}" for note, items in about.items())
 
 
 def playlist_viewing(playlist: Playlist) -> Viewing | None:

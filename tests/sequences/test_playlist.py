@@ -142,3 +142,27 @@ def test_an_item_is_shown_on_its_presets_display_as_render_shows_it(
         assert frames[first + 10].read_bytes() == (stills / "trigger-1.png").read_bytes(), name
     # The display made the difference: its tuned f6 and its squares of 50 px, not 25.
     assert frames[0].read_bytes() != frames[15].read_bytes()
+    # Said as render says it, the item named; and kept in the manifest as render keeps it.
+    _, _, rendered = run_cli("render", tmp_path / "on.toml", "-o", tmp_path / "on.gif")
+    notes = [line for line in rendered.splitlines() if "display" in line or "viewed" in line]
+    assert notes, rendered
+    for line in notes:
+        note = line.removeprefix("afterimage-video: note: ")
+        assert f"afterimage-video: note: items[1] (on.toml): {note}" in err.splitlines(), err
+    assert "items[2]" not in err
+    by_render = json.loads((tmp_path / "on.json").read_text())
+    on, plain = json.loads((tmp_path / "frames.json").read_text())["items"]
+    assert on["display"] == by_render["display"] == "mine"
+    assert on["viewing"] == by_render["viewing"]
+    assert "display" not in plain and "viewing" not in plain
+    # The pages of a playlist say it too (the xr page's items share one viewing).
+    twice = tmp_path / "twice.toml"
+    twice.write_text('items = [{ preset = "on.toml" }, { preset = "on.toml" }]\n')
+    for command, playlist in (("player", show), ("xr", twice)):
+        status, _, said = run_cli(command, "--playlist", playlist, "-o", tmp_path / "p.html")
+        assert status == 0, said
+        items = "items[1] (on.toml)" + (", items[2] (on.toml)" if command == "xr" else "")
+        for line in notes:
+            note = line.removeprefix("afterimage-video: note: ")
+            assert f"afterimage-video: note: {items}: {note}" in said.splitlines(), said
+        (tmp_path / "p.html").unlink()

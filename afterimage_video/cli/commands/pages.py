@@ -15,7 +15,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from afterimage_video.cli.terminal import say, tell
+from afterimage_video.cli.terminal import say, tell_notes
 from afterimage_video.errors import InputError
 from afterimage_video.program import PROG
 
@@ -239,17 +239,19 @@ def player_sequence(args: argparse.Namespace, output: Path) -> PlayerSequence:
 
 def run_player(args: argparse.Namespace) -> None:
     from afterimage_video.output.export.atomic import write_all
+    from afterimage_video.sequences.playlist import playlist_notes
     from afterimage_video.web.player import player_html, playlist_html
 
     output = page_output(args.output)
     if args.playlist is not None:
-        write_all({output: text_writer(playlist_html(playlist_of(args, output)))})
+        playlist = playlist_of(args, output)
+        write_all({output: text_writer(playlist_html(playlist))})
+        tell_notes(playlist_notes(playlist))
         return
     sequence = player_sequence(args, output)
     html = player_html(sequence.rendered, sequence.timing, sequence.title, sequence.exhibition)
     write_all({output: text_writer(html)})
-    for note in sequence.notes:
-        tell(f"{PROG}: note: {note}")
+    tell_notes(sequence.notes)
 
 
 # Besides these, every option a page takes is a render option, which the playlist's

@@ -12,9 +12,8 @@ import argparse
 from fractions import Fraction
 from typing import Any
 
-from afterimage_video.cli.terminal import tell
+from afterimage_video.cli.terminal import tell_notes
 from afterimage_video.errors import InputError
-from afterimage_video.program import PROG
 
 
 def distance_argument(text: str) -> Fraction:
@@ -57,13 +56,15 @@ def run_xr(args: argparse.Namespace) -> int:
     )
     from afterimage_video.output.export.atomic import write_all
     from afterimage_video.output.scene.geometry import DEFAULT_DISTANCE_M
+    from afterimage_video.sequences.playlist import playlist_notes
     from afterimage_video.web.xr import xr_html, xr_playlist_html
 
     output = page_output(args.output)
     distance = args.xr_distance or DEFAULT_DISTANCE_M
     if args.playlist is not None:
-        html = xr_playlist_html(playlist_of(args, output), distance)
-        write_all({output: text_writer(html)})
+        playlist = playlist_of(args, output)
+        write_all({output: text_writer(xr_playlist_html(playlist, distance))})
+        tell_notes(playlist_notes(playlist))
         return 0
     sequence = player_sequence(args, output)
     html = xr_html(
@@ -71,6 +72,5 @@ def run_xr(args: argparse.Namespace) -> int:
         sequence.viewing, distance,
     )  # fmt: skip
     write_all({output: text_writer(html)})
-    for note in sequence.notes:
-        tell(f"{PROG}: note: {note}")
+    tell_notes(sequence.notes)
     return 0
