@@ -23,7 +23,7 @@ from afterimage_video.sequences.presets import load_preset, preset_inputs
 from afterimage_video.shapes.target import TextTarget
 from afterimage_video.web.analysis import COLUMNS
 from afterimage_video.web.design import CONDITIONS, ConditionTiming, Design, Stimulus
-from afterimage_video.web.page import colour_hex, grey_hex, page_html, png_data_uri
+from afterimage_video.web.page import page_html, png_data_uri, surround_hex
 from afterimage_video.web.player import segments_data, sequence_segments
 
 
@@ -144,7 +144,7 @@ def experiment_data(
         "height": int(size[0]),
         # The triggers' mean, channel by channel where a stimulus is in colour (each cone
         # class adapts to its own mean), as the player's; a grey design's mean grey.
-        "surround": (colour_hex if in_colour else grey_hex)(*triggers_shown),
+        "surround": surround_hex(in_colour, *triggers_shown),
         "columns": list(COLUMNS),  # of the results' CSV, which the analysis reads back
         "images": images,
         "stimuli": stimuli,

@@ -75,6 +75,12 @@ def colour_hex(*images: RGB) -> str:
     return f"#{red:02x}{green:02x}{blue:02x}"
 
 
+def surround_hex(in_colour: bool, *images: RGB) -> str:
+    """The surround that adds no new afterimage after `images`: their mean, channel by
+    channel in colour (each cone class adapts to its own mean), else their mean grey."""
+    return (colour_hex if in_colour else grey_hex)(*images)
+
+
 def grey_hex(*images: RGB) -> str:
     """The mean grey of images (each weighing the same) as a CSS colour: the surround
     that adds no new afterimage after them (the mean adaptation they leave is that grey)."""

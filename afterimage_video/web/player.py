@@ -20,7 +20,7 @@ from afterimage_video.output.timing.shown import item_name, sequence_images, tri
 from afterimage_video.output.timing.timeline import Timing, played
 from afterimage_video.rendering.pipeline import Rendered
 from afterimage_video.sequences.playlist import Playlist, item_sequence
-from afterimage_video.web.page import colour_hex, grey_hex, page_html, png_data_uri
+from afterimage_video.web.page import page_html, png_data_uri, surround_hex
 
 
 @dataclass(frozen=True)
@@ -68,9 +68,7 @@ def player_html(
     segments = sequence_segments(timing, len(rendered.trigger_images))
     shown = tuple(segment.image for segment in segments)
     images = sequence_images(rendered, shown, exhibition or Exhibition())
-    surround = grey_hex(rendered.trigger_images[-1])
-    if rendered.settings.colour is not None:
-        surround = colour_hex(rendered.trigger_images[-1])
+    surround = surround_hex(rendered.settings.colour is not None, rendered.trigger_images[-1])
     return page_html("player.html", player_data(title, images, segments, surround))
 
 
@@ -86,6 +84,7 @@ def playlist_data(playlist: Playlist) -> dict[str, Any]:
     images: dict[str, RGB] = {}
     segments: list[Shown] = []
     last_triggers = []
+    in_colour = False
     size = None
     for index, item in enumerate(playlist.items, 1):
         sequence = item_sequence(item, index, playlist.fps)
@@ -101,6 +100,7 @@ def playlist_data(playlist: Playlist) -> dict[str, Any]:
             raise InputError(message)
         size = last.shape
         last_triggers.append(last)
+        in_colour = in_colour or sequence.settings.colour is not None
         images |= sequence.images
-    surround = grey_hex(*last_triggers)
+    surround = surround_hex(in_colour, *last_triggers)
     return player_data(playlist.title, images, segments, surround)

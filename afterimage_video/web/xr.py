@@ -19,7 +19,7 @@ from afterimage_video.output.timing.timeline import Timing
 from afterimage_video.rendering.pipeline import Rendered
 from afterimage_video.rendering.viewing import Viewing
 from afterimage_video.sequences.playlist import Playlist, playlist_viewing
-from afterimage_video.web.page import colour_hex, grey_hex, page_html
+from afterimage_video.web.page import page_html, surround_hex
 from afterimage_video.web.player import player_data, playlist_data, sequence_segments
 
 
@@ -45,9 +45,7 @@ def xr_html(
     segments = sequence_segments(timing, len(rendered.trigger_images))
     shown = tuple(segment.image for segment in segments)
     images = sequence_images(rendered, shown, exhibition)
-    # The trigger's mean: in colour channel by channel (each cone class adapts on its own).
-    mean = grey_hex if rendered.settings.colour is None else colour_hex
-    surround = mean(rendered.trigger_images[-1])
+    surround = surround_hex(rendered.settings.colour is not None, rendered.trigger_images[-1])
     return _xr_page(player_data(title, images, segments, surround), viewing, distance)
 
 

@@ -102,6 +102,24 @@ def test_a_grey_render_stays_grey_unless_colour_is_asked_for(
     assert status == 0 and "colour" not in document and "pairs" in document["rules"]
 
 
+def test_a_playlist_page_of_colour_items_is_on_their_mean_colour(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """As a colour sequence's own page: each channel's mean of the items' last triggers."""
+    from afterimage_video.sequences.catalogue import find_preset
+
+    preset = find_preset("colour-red-word-seen-in-cyan")
+    show = tmp_path / "show.toml"
+    show.write_text(f"items = [{{ preset = {json.dumps(str(preset))} }}]\n")
+    page = tmp_path / "show.html"
+    status, _, err = run_main(["player", "--playlist", show, "-o", page], capsys)
+    assert status == 0, err
+    data = page_data(page)
+    trigger = decoded(data["images"]["item-1/trigger-1"]).astype(np.float64)
+    mean = [int(np.floor(trigger[..., c].mean() + 0.5)) for c in range(3)]
+    assert len(set(mean)) > 1 and data["surround"] == "#" + "".join(f"{v:02x}" for v in mean)
+
+
 def test_the_player_shows_the_colour_images_on_their_mean_colour(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -34,7 +34,7 @@ from afterimage_video.output.writers.manifest import manifest, to_json
 from afterimage_video.output.writers.stills import png_bytes
 from afterimage_video.program import PROG, package_version
 from afterimage_video.rendering.pipeline import Rendered
-from afterimage_video.web.page import grey_hex
+from afterimage_video.web.page import surround_hex
 
 PACKAGE = "afterimage_video.web.jspsych"
 VENDOR = f"{PACKAGE}.vendor"
@@ -82,9 +82,12 @@ def folder_name(name: str, taken: set[str]) -> str:
     return chosen
 
 
-def surround_level(rendered: Rendered) -> int:
-    """The last trigger's mean grey: the surround that leaves no new afterimage after it."""
-    return int(grey_hex(rendered.trigger_images[-1])[1:3], 16)
+def surround_level(rendered: Rendered) -> int | str:
+    """The last trigger's mean, the surround that leaves no new afterimage after it: a grey
+    level, or in colour its colour (#rrggbb, channel by channel), as the player's."""
+    in_colour = rendered.settings.colour is not None
+    surround = surround_hex(in_colour, rendered.trigger_images[-1])
+    return surround if in_colour else int(surround[1:3], 16)
 
 
 def short_manifest(stimulus: StudyStimulus) -> dict[str, Any]:

@@ -75,9 +75,11 @@ const info = /** @type {const} */ ({
     /** "afterimage": the bias, then the trigger(s); "normal": the trigger(s) first, then the
      * bias (the paper's control condition, Section 3.1). */
     order: { type: ParameterType.SELECT, options: ["afterimage", "normal"], default: "afterimage" },
-    /** The grey level (0..255, or a colour #rrggbb) around and after the images: best the
-     * last trigger's mean grey, which leaves no new afterimage when the trigger goes. */
-    surround: { type: ParameterType.INT, default: 128 },
+    /** The grey level (0..255), or a colour (#rrggbb), around and after the images: best
+     * the last trigger's mean (in colour channel by channel), which leaves no new afterimage
+     * when the trigger goes. COMPLEX, for either kind of value: jsPsych truncates an INT's
+     * value to a whole number (a colour to NaN), and warns of a STRING's that is a number. */
+    surround: { type: ParameterType.COMPLEX, default: 128 },
     /** Refuse to show the images unless every image pixel is one device pixel: the
      * display says why not (window too small, page zoom) and the trial waits until it
      * is fixed, or until the participant goes on without the showing (refused: true). */
@@ -156,7 +158,7 @@ const info = /** @type {const} */ ({
     refused: { type: ParameterType.BOOL },
     /** The order shown, the surround, the stimulus' manifest, as given. */
     order: { type: ParameterType.STRING },
-    surround: { type: ParameterType.INT },
+    surround: { type: ParameterType.COMPLEX },
     manifest: { type: ParameterType.OBJECT },
   },
   citations,

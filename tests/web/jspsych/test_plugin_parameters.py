@@ -12,6 +12,7 @@ from typing import Any
 
 import pytest
 from jspsych_helpers import (
+    PLUGIN_ROOT,
     after_row,
     answer,
     on_planned_frames,
@@ -186,3 +187,29 @@ def test_an_image_that_cannot_be_loaded_is_said_on_screen(
     assert said == (
         'This trial cannot run: afterimage: order "reverse" is not one of afterimage, normal'
     )
+
+
+COLOUR_TIMELINE = """
+const jsPsych = initJsPsych();
+window.jsPsych = jsPsych;
+const s = Object.values(afterimageStudy.stimuli)[0];
+jsPsych.run([{ type: jsPsychAfterimage, bias: s.bias, triggers: s.triggers, surround: s.surround,
+               bias_seconds: 0.1, trigger_seconds: 0.1, response: "keys", choices: ["f"],
+               refresh_samples: 10 }]).then(() => { window.finished = true; });
+"""
+
+
+def test_a_colour_study_shows_its_surround_in_colour(open_page: OpenPage, tmp_path: Path) -> None:
+    folder = tmp_path / "study"
+    preset = ["colour-red-word-seen-in-cyan", "--bias-seconds", "1"]
+    assert main(["jspsych", *preset, "-o", str(folder)]) == 0
+    (folder / "timeline.js").write_text(COLOUR_TIMELINE, encoding="utf-8")
+    page = open_page(folder / "index.html")
+    wait_image(page, "trigger-", "^=")
+    surround = page.evaluate("Object.values(afterimageStudy.stimuli)[0].surround")
+    shown = page.evaluate(f"getComputedStyle(document.querySelector('{PLUGIN_ROOT}')).background")
+    red, green, blue = (int(surround[i : i + 2], 16) for i in (1, 3, 5))
+    assert len({red, green, blue}) > 1 and f"rgb({red}, {green}, {blue})" in shown
+    after_row(page, lambda: page.keyboard.press("f"))
+    [row] = plugin_rows(page)
+    assert row["surround"] == surround  # the data records it as given

@@ -10,8 +10,10 @@ import re
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 from clirun import run_main
+from PIL import Image
 
 from afterimage_video.cli.main import main
 
@@ -75,7 +77,10 @@ def test_a_study_of_targets(tmp_path: Path) -> None:
     assert entry["timing"] == {"bias_seconds": 20, "trigger_seconds": [4.5], "order": "afterimage"}
     assert entry["manifest"]["target"] == "hello" and entry["manifest"]["seed"] == 1
     assert entry["manifest"]["rules"]["name"] == "f6"
-    assert 0 <= entry["surround"] <= 255 and data["refresh_samples"] == 40
+    # The surround: the trigger's mean grey, which leaves no new afterimage after it.
+    trigger = np.asarray(Image.open(stills / "trigger-1.png"), dtype=np.float64)
+    assert entry["surround"] == int(np.floor(trigger.mean() + 0.5))
+    assert data["refresh_samples"] == 40
     full = json.loads((folder / "stimuli" / "stimulus" / "manifest.json").read_text())
     assert len(full["targets"][0]) == 24  # the target grid's rows: the full manifest
     # Every script and style the page loads is one of the folder's own files.
@@ -235,3 +240,17 @@ def test_experiment_options_that_go_with_jspsych_only(
         "afterimage-video: error: experiment analyse prints its analysis; --jspsych is for"
         " the session"
     )
+
+
+def test_a_colour_studys_surround_is_its_triggers_mean_colour(tmp_path: Path) -> None:
+    """In colour each cone class adapts to its own mean: the surround is the trigger's mean
+    colour, channel by channel, as the player's and the experiment page's are."""
+    folder, stills = tmp_path / "study", tmp_path / "stills"
+    preset = ["colour-red-word-seen-in-cyan", "--bias-seconds", "1"]
+    assert main(["jspsych", *preset, "-o", str(folder)]) == 0
+    assert main(["render", "colour-red-word-seen-in-cyan", "--stills", str(stills)]) == 0
+    [entry] = study_data(folder)["stimuli"].values()
+    trigger = np.asarray(Image.open(stills / "trigger-1.png"), dtype=np.float64)
+    mean = [int(np.floor(value + 0.5)) for value in trigger.mean(axis=(0, 1))]
+    assert len(set(mean)) > 1  # a colour, not a grey
+    assert entry["surround"] == "#{:02x}{:02x}{:02x}".format(*mean)
