@@ -17,12 +17,18 @@ leaves: a TOML file, written by the calibration page or by hand::
     name = "f2-my-projector"
     pairs = [[0, 0, 1], [1, 1, 2], [0, 0.85, 2], [1, 0.17, 1]]
 
+    [primaries.red.rules.f6]   # f6 as tuned on the red primary alone (calibrate --channels
+    name = "f6-red-mine"       # rgb): a colour render's red channel in the rgb basis
+    pairs = [[1, 0.52, 1], [0, 0.3, 1], [0, 0.48, 2], [1, 0.7, 2]]
+
     [model]                    # the afterimage model fitted to this display (model fit)
     k = 0.35
 
 A tuned rule set may also be a file beside the profile: ``rules.f2 =
 "f2-mine.toml"``. `render --display` takes the profile's dpi and distance as
-``--viewing`` and uses its tuned version of the rule set in effect. Only
+``--viewing`` and uses its tuned version of the rule set in effect; a colour render in the
+rgb basis uses a primary's own tuning for that primary's channel where the profile has one
+(else the profile's one tuning, else the paper's). Only
 ``dpi`` is required; the rest default to the paper's 60 cm and sRGB's gamma.
 """
 
@@ -51,7 +57,11 @@ from afterimage_video.sourcefile import read_toml, stands_at
 
 SRGB_GAMMA = 2.2  # sRGB's nominal gamma: what a display is taken to have until measured
 GAMMA_RANGE = (1.0, 4.0)  # displays measure about 1.8..2.6; outside this is a typo
-KEYS = ("name", "description", "dpi", "distance_cm", "gamma", "date", "notes", "rules", "model")
+KEYS = (
+    "name", "description", "dpi", "distance_cm", "gamma", "date", "notes", "rules", "primaries",
+    "model",
+)  # fmt: skip
+PRIMARIES = ("red", "green", "blue")  # the channels of the rgb basis, in order
 
 
 @dataclass(frozen=True)
@@ -66,12 +76,18 @@ class DisplayProfile:
     notes: str = ""
     # paper rule-set name (f1..f6) -> that rule set's intensities tuned on this display
     rules: Mapping[str, RuleSet] = field(default_factory=dict)
+    # primary (red, green, blue) -> paper rule-set name -> tuned on that primary alone
+    primaries: Mapping[str, Mapping[str, RuleSet]] = field(default_factory=dict)
     # the afterimage model's parameters fitted on this display (perception); numbers only
     model: Mapping[str, float] = field(default_factory=dict)
 
     def tuned(self, name: str) -> RuleSet | None:
         """This display's version of the paper's rule set `name`, if it was tuned here."""
         return self.rules.get(name)
+
+    def tuned_on(self, primary: str, name: str) -> RuleSet | None:
+        """The paper's rule set `name` as tuned on `primary` alone, if it was."""
+        return self.primaries.get(primary, {}).get(name)
 
 
 def shipped_displays_dir() -> Path:
@@ -133,6 +149,7 @@ def display_from_document(
         date=_date(document.get("date", ""), where),
         notes=_text(document, "notes", where),
         rules=_tuned_rules(document.get("rules", {}), where, folder),
+        primaries=_primaries(document.get("primaries", {}), where, folder),
         model=_model(document.get("model", {}), where),
     )
 
@@ -184,13 +201,29 @@ def _model(value: Any, where: str) -> dict[str, float]:
     return {key: float(number) for key, number in value.items()}
 
 
-def _tuned_rules(value: Any, where: str, folder: Path) -> dict[str, RuleSet]:
+def _primaries(value: Any, where: str, folder: Path) -> dict[str, dict[str, RuleSet]]:
+    """[primaries.red.rules.f6] ...: each primary's own tunings, as [rules] holds them."""
+    example = "e.g. [primaries.red.rules.f6]"
     if not isinstance(value, dict):
-        message = "give a table of tuned rule sets by the paper's names, e.g. [rules.f2]"
-        raise _fail(where, "rules", message)
+        raise _fail(where, "primaries", f"give a table of the primaries' tunings, {example}")
+    tuned = {}
+    for primary, entry in value.items():
+        key = f"primaries.{primary}"
+        if primary not in PRIMARIES:
+            raise _fail(where, key, f"name a primary: {', '.join(PRIMARIES)}")
+        if not isinstance(entry, dict) or set(entry) - {"rules"}:
+            raise _fail(where, key, f"give its tuned rule sets as [{key}.rules.f6]")
+        tuned[primary] = _tuned_rules(entry.get("rules", {}), where, folder, f"{key}.rules")
+    return tuned
+
+
+def _tuned_rules(value: Any, where: str, folder: Path, table: str = "rules") -> dict[str, RuleSet]:
+    if not isinstance(value, dict):
+        message = f"give a table of tuned rule sets by the paper's names, e.g. [{table}.f2]"
+        raise _fail(where, table, message)
     tuned = {}
     for paper_name, entry in value.items():
-        key = f"rules.{paper_name}"
+        key = f"{table}.{paper_name}"
         if paper_name not in BUILTIN_RULE_SETS:
             known = ", ".join(BUILTIN_RULE_SETS)
             raise _fail(where, key, f"name the paper's rule set this tunes: one of {known}")
@@ -253,7 +286,11 @@ def profile_lines(profile: DisplayProfile) -> list[str]:
     for paper_name, rules in profile.rules.items():
         pairs = ", ".join(f"({p.bias:g}, {p.trigger:g}) -> a{p.rank}" for p in rules.pairs)
         lines.append(f"  {paper_name} tuned as {rules.name}: {pairs}")
-    if not profile.rules:
+    for primary, tunings in profile.primaries.items():
+        for paper_name, rules in tunings.items():
+            pairs = ", ".join(f"({p.bias:g}, {p.trigger:g}) -> a{p.rank}" for p in rules.pairs)
+            lines.append(f"  {paper_name} tuned on the {primary} primary as {rules.name}: {pairs}")
+    if not profile.rules and not profile.primaries:
         lines.append("  rule sets: the paper's (none tuned on this display)")
     if profile.model:
         shown = ", ".join(f"{key} = {value:g}" for key, value in profile.model.items())
@@ -274,13 +311,21 @@ def profile_document(profile: DisplayProfile) -> dict[str, Any]:
         if getattr(profile, key):
             document[key] = getattr(profile, key)
     if profile.rules:
-        document["rules"] = {
-            name: {"name": rules.name, "pairs": rules.as_triples()}
-            for name, rules in profile.rules.items()
+        document["rules"] = _rules_document(profile.rules)
+    if profile.primaries:
+        document["primaries"] = {
+            primary: {"rules": _rules_document(tunings)}
+            for primary, tunings in profile.primaries.items()
         }
     if profile.model:
         document["model"] = dict(profile.model)
     return document
+
+
+def _rules_document(tunings: Mapping[str, RuleSet]) -> dict[str, Any]:
+    return {
+        name: {"name": rules.name, "pairs": rules.as_triples()} for name, rules in tunings.items()
+    }
 
 
 def _number(value: Fraction) -> int | float:
@@ -291,10 +336,13 @@ def profile_toml(profile: DisplayProfile) -> str:
     """The profile as a TOML file that load_display reads back (the calibration page writes
     the same form)."""
     document = profile_document(profile)
-    tables = {key: document.pop(key) for key in ("rules", "model") if key in document}
+    tables = {key: document.pop(key) for key in ("rules", "primaries", "model") if key in document}
     lines = [f"{key} = {_toml_value(value)}" for key, value in document.items()]
-    for paper_name, rules in tables.get("rules", {}).items():
-        lines += ["", f"[rules.{paper_name}]", f"name = {_toml_value(rules['name'])}"]
+    tuned = [(f"rules.{name}", rules) for name, rules in tables.get("rules", {}).items()]
+    for primary, entry in tables.get("primaries", {}).items():
+        tuned += [(f"primaries.{primary}.rules.{n}", r) for n, r in entry["rules"].items()]
+    for table, rules in tuned:
+        lines += ["", f"[{table}]", f"name = {_toml_value(rules['name'])}"]
         lines.append(_pairs_line(rules["pairs"]))
     if "model" in tables:
         lines += ["", "[model]"]

@@ -6,7 +6,9 @@ and the rule set in effect, one of the paper's f1..f6 (f6 when none is named),
 is replaced by that display's tuned version of it where the profile has one.
 A rule-set file is used as it is. When no rule set is named at all and the
 profile tuned another of the paper's, that one is used: a profile made by
-calibrating f2 makes f2 sequences.
+calibrating f2 makes f2 sequences. In colour, in the rgb basis, a primary's own tuning
+(``[primaries.red.rules.f6]``, from ``calibrate --channels rgb``) is used for that primary's
+channel before the profile's one tuning for all.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from typing import Any
 
 from afterimage_video.errors import InputError
 from afterimage_video.rendering.display import (
+    PRIMARIES,
     DisplayProfile,
     find_display,
     load_display,
@@ -41,15 +44,30 @@ def display_rules(rules: RuleSet | None, profile: DisplayProfile) -> RuleSet | N
 
 
 def display_channel_rules(
-    channels: tuple[RuleSet, RuleSet, RuleSet] | None, profile: DisplayProfile
+    channels: tuple[RuleSet, RuleSet, RuleSet] | None,
+    profile: DisplayProfile,
+    single: RuleSet | None = None,
+    on_primaries: bool = False,
 ) -> tuple[RuleSet, RuleSet, RuleSet] | None:
     """A colour rule set on `profile`: each channel's paper rule set its tuned version, as
-    display_rules gives it for grey (one tuning for all three primaries: a profile holds one
-    a rule set)."""
+    display_rules gives it for grey. `on_primaries` (a colour render in the rgb basis): a
+    primary's own tuning first, for its channel; then, with no rule set a channel given,
+    `single` (the one rule set, else f6) stands for all three wherever a primary has one."""
     if channels is None:
-        return None
-    red, green, blue = (display_rules(rules, profile) or rules for rules in channels)
+        if not (on_primaries and profile.primaries):
+            return None
+        one = single or BUILTIN_RULE_SETS[DEFAULT_RULES]
+        channels = (one, one, one)
+    red, green, blue = (
+        _on_primary(rules, profile, primary if on_primaries else None)
+        for rules, primary in zip(channels, PRIMARIES, strict=True)
+    )
     return red, green, blue
+
+
+def _on_primary(rules: RuleSet, profile: DisplayProfile, primary: str | None) -> RuleSet:
+    own = profile.tuned_on(primary, rules.name) if primary is not None else None
+    return own or display_rules(rules, profile) or rules
 
 
 def _used(chosen: RuleSet | None, profile: DisplayProfile) -> str:
@@ -57,6 +75,10 @@ def _used(chosen: RuleSet | None, profile: DisplayProfile) -> str:
     if chosen is not None and chosen in profile.rules.values():
         tunes = next(key for key, value in profile.rules.items() if value == chosen)
         return f"{name} ({tunes} as tuned on it)"
+    for primary, tunings in profile.primaries.items():
+        for tunes, value in tunings.items():
+            if chosen is not None and value == chosen:
+                return f"{name} ({tunes} as tuned on its {primary} primary)"
     return f"{name} (not tuned on this display: the paper's intensities)"
 
 

@@ -90,13 +90,22 @@ def with_display(options: SequenceOptions) -> SequenceOptions:
     display = options.display
     if display is None:
         return options
+    from afterimage_video.channels import DEFAULT_BASIS
+    from afterimage_video.sequences.colour import colour_on
     from afterimage_video.sequences.displays import display_channel_rules, display_rules
 
+    colour = colour_on(
+        options.channels, options.channel_rules, options.text_colour, options.background_colour
+    )
+    on_primaries = colour and (options.channels or DEFAULT_BASIS) == "rgb"  # lms: the cones
+    channel_rules = display_channel_rules(
+        options.channel_rules, display, options.rules, on_primaries
+    )
     return replace(
         options,
         viewing=options.viewing or display.viewing,
         rules=display_rules(options.rules, display),
-        channel_rules=display_channel_rules(options.channel_rules, display),
+        channel_rules=channel_rules,
     )
 
 

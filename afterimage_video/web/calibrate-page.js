@@ -529,6 +529,15 @@
     }
   }
 
+  /**
+   * With --channels, each primary's rule set by the primary's name (the profile's tables).
+   * @param {Results} found
+   */
+  function perPrimary(found) {
+    const names = data.channels ? data.channels.names : [];
+    return found.channel_rules?.map((rules, index) => ({ primary: names[index], rules }));
+  }
+
   // Once every parameter is tuned: the results with their rule set.
   function doneScreen() {
     show("done");
@@ -538,7 +547,7 @@
       const found = results();
       const rules = found.rules;
       if (rules === null) throw new Error("the done screen before every parameter was tuned");
-      $("done-display").textContent = C.profileToml(found.display, rules);
+      $("done-display").textContent = C.profileToml(found.display, rules, perPrimary(found));
       $("done-rules").textContent = (found.channel_rules ?? [rules]).map(C.ruleSetToml).join("\n");
       save();
       return { ...found, rules };
@@ -547,7 +556,7 @@
     fill();
     $("download-display").onclick = () => {
       const found = fill();
-      const text = C.profileToml(found.display, found.rules);
+      const text = C.profileToml(found.display, found.rules, perPrimary(found));
       engine.download(`${found.display.name}.toml`, text, "text/plain");
     };
     $("download-rules").onclick = () => {

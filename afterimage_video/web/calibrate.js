@@ -394,11 +394,14 @@ const AfterimageCalibrate = (function () {
   }
 
   /**
-   * A display profile, as `render --display` reads it, with the tuned rule set in it.
+   * A display profile, as `render --display` reads it, with the tuned rule set in it; with
+   * --channels, each primary's own instead ([primaries.red.rules.f6] ...: the greys were not
+   * tuned, so the profile claims no grey tuning).
    * @param {Display} display
    * @param {TunedRules | null} rules
+   * @param {{ primary: string, rules: TunedRules }[]} [perPrimary]
    */
-  function profileToml(display, rules) {
+  function profileToml(display, rules, perPrimary) {
     const lines = [
       "# A display profile written by afterimage-video's calibration page.",
       `name = ${tomlString(display.name)}`,
@@ -409,8 +412,14 @@ const AfterimageCalibrate = (function () {
       `notes = ${tomlString(display.notes)}`,
     ];
     let text = `${lines.join("\n")}\n`;
-    if (rules) {
-      text += `\n[rules.${rules.tunes}]\nname = ${tomlString(rules.name)}\n${pairsToml(rules.pairs)}`;
+    /** @type {[string, TunedRules][]} */
+    const tables = perPrimary
+      ? perPrimary.map((each) => [`primaries.${each.primary}.rules.${each.rules.tunes}`, each.rules])
+      : rules
+        ? [[`rules.${rules.tunes}`, rules]]
+        : [];
+    for (const [table, tuned] of tables) {
+      text += `\n[${table}]\nname = ${tomlString(tuned.name)}\n${pairsToml(tuned.pairs)}`;
     }
     return text;
   }

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -221,3 +222,42 @@ def test_a_displays_tuned_rule_set_is_each_channels_that_names_it(
         "display mine: rule sets per channel f6-mine (f6 as tuned on it), f2 (not tuned on this"
         " display: the paper's intensities), f6-mine (f6 as tuned on it)"
     ) in err
+
+
+def test_a_primarys_own_tuning_is_its_channels_in_rgb_and_the_one_tuning_elsewhere(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """calibrate --channels rgb tunes each primary; a profile keeps them under [primaries],
+    and a colour render in the rgb basis takes a primary's own for its channel, the
+    profile's one tuning for a primary without, and a grey or lms render the one tuning."""
+    one = [[1, 0.52, 1], [0, 0.3, 1], [0, 0.48, 2], [1, 0.7, 2]]
+    red = [[1, 0.55, 1], [0, 0.28, 1], [0, 0.45, 2], [1, 0.72, 2]]
+    blue = [[1, 0.5, 1], [0, 0.33, 1], [0, 0.5, 2], [1, 0.68, 2]]
+    profile = tmp_path / "mine.toml"
+    profile.write_text(
+        'name = "mine"\ndpi = 98\n'
+        f'[rules.f6]\nname = "f6-mine"\npairs = {json.dumps(one)}\n'
+        f'[primaries.red.rules.f6]\nname = "f6-red-mine"\npairs = {json.dumps(red)}\n'
+        f'[primaries.blue.rules.f6]\nname = "f6-blue-mine"\npairs = {json.dumps(blue)}\n'
+    )
+
+    def rendered(*options: str) -> tuple[dict[str, Any], str]:
+        out = tmp_path / "out.json"
+        argv = ["render", "--text", "hi", *options, "--display", profile, "-o", out]
+        status, _, err = run_main(argv, capsys)
+        assert status == 0, err
+        return json.loads(out.read_text())["rules"], err
+
+    rules, err = rendered("--channels", "rgb")
+    assert [c["name"] for c in rules["channels"]] == ["f6-red-mine", "f6-mine", "f6-blue-mine"]
+    assert [c["pairs"] for c in rules["channels"]] == [red, one, blue]
+    assert (
+        "rule sets per channel f6-red-mine (f6 as tuned on its red primary), f6-mine (f6 as"
+        " tuned on it), f6-blue-mine (f6 as tuned on its blue primary)"
+    ) in err
+    rules, _ = rendered("--channels", "rgb", "--rules", "f6,f2,f6")
+    assert [c["name"] for c in rules["channels"]] == ["f6-red-mine", "f2", "f6-blue-mine"]
+    for grey_or_cones in ((), ("--channels", "lms")):
+        rules, err = rendered(*grey_or_cones)
+        named = [c["name"] for c in rules["channels"]] if "channels" in rules else [rules["name"]]
+        assert set(named) == {"f6-mine"} and "primary" not in err

@@ -13,6 +13,7 @@ from afterimage_video.rendering.display import (
     load_display,
     profile_document,
     profile_lines,
+    profile_toml,
     shipped_display_files,
 )
 
@@ -83,6 +84,9 @@ def _f6_pairs(t1: float, t4: float) -> str:
         ("dpi = 98\n[rules.f9]\npairs = []\n", "key 'rules.f9': name the paper's rule set"),
         ("dpi = 98\n[model]\nk = inf\n", "key 'model.k': inf is not a finite number"),
         ("dpi = 0.01\n", "less than a pixel"),
+        ("dpi = 98\n[primaries.cyan.rules.f6]\npairs = []\n", "key 'primaries.cyan': name a"),
+        ("dpi = 98\n[primaries.red.f6]\npairs = []\n", "key 'primaries.red': give its tuned"),
+        ("dpi = 98\n[primaries.red.rules.f9]\npairs = []\n", "key 'primaries.red.rules.f9'"),
     ],
 )
 def test_a_bad_profile_is_refused_naming_the_file_and_key(
@@ -107,3 +111,23 @@ def test_a_tuned_rule_set_must_keep_the_papers_pairs(tmp_path: Path) -> None:
 def test_an_unknown_display_name_lists_the_shipped_ones() -> None:
     with pytest.raises(InputError, match="shipped: paper-laptop, paper-macbook"):
         find_display("projector")
+
+
+PRIMARY_TUNINGS = (
+    'dpi = 98\n[rules.f6]\nname = "f6-all"\npairs = ' + _f6_pairs(0.3, 0.7) + "\n"
+    '[primaries.red.rules.f6]\nname = "f6-red"\npairs = ' + _f6_pairs(0.28, 0.72) + "\n"
+    '[primaries.blue.rules.f6]\nname = "f6-blue"\npairs = ' + _f6_pairs(0.33, 0.68) + "\n"
+)
+
+
+def test_a_profile_holds_each_primarys_own_tuning_and_writes_it_back(tmp_path: Path) -> None:
+    profile = load_display(_write(tmp_path, PRIMARY_TUNINGS))
+    red, blue = profile.tuned_on("red", "f6"), profile.tuned_on("blue", "f6")
+    assert red is not None and red.name == "f6-red" and red.pairs[1].trigger == 0.28
+    assert blue is not None and blue.pairs[3].trigger == 0.68
+    assert profile.tuned_on("green", "f6") is None and profile.tuned_on("red", "f2") is None
+    lines = profile_lines(profile)
+    assert any("f6 tuned on the red primary as f6-red" in line for line in lines)
+    again = load_display(_write(tmp_path, profile_toml(profile), "again.toml"))
+    assert profile_document(again) == profile_document(profile)
+    assert again.primaries == profile.primaries and again.rules == profile.rules

@@ -293,3 +293,13 @@ def test_channels_tune_each_primary_and_give_a_rule_set_each(
         assert rules["pairs"][1][1] == pytest.approx(hidden[name], abs=0.03)
     shown = page.text_content("#done-rules") or ""
     assert shown.count("pairs = ") == 3
+    # The profile holds each primary's own tuning, which render --display uses per channel,
+    # and no grey tuning (the greys were not tuned).
+    profile_path = tmp_path / "my-display.toml"
+    profile_path.write_text(page.text_content("#done-display") or "", encoding="utf-8")
+    profile = load_display(profile_path)
+    assert profile.rules == {} and list(profile.primaries) == ["red", "green", "blue"]
+    for rules, name in zip(found["channel_rules"], ("red", "green", "blue"), strict=True):
+        tuned = profile.tuned_on(name, "f6")
+        assert tuned is not None and tuned.name == rules["name"]
+        assert tuned.as_triples() == [list(pair) for pair in rules["pairs"]]
