@@ -1,5 +1,6 @@
 """Everything the API and the studio take from the output stage, in one place: the writers
-``render`` uses (video, stills, sheet, player page, preset), the timeline, PNG bytes.
+``render`` uses (video, glTF scene, stills, sheet, player and xr pages, preset), the
+timeline, PNG bytes.
 
 Each output is written as ``render`` writes it, through
 :func:`afterimage_video.output.export.export.export` or
@@ -9,15 +10,21 @@ as it was by a failed run).
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Callable
 from dataclasses import replace
+from decimal import Decimal
+from fractions import Fraction
 from pathlib import Path
 
 from afterimage_video.arrays import RGB
+from afterimage_video.errors import InputError
 from afterimage_video.output.export.atomic import check_output_folder, write_all
 from afterimage_video.output.export.export import export
 from afterimage_video.output.export.request import VideoRequest
-from afterimage_video.output.timing.timeline import Timeline, plan
+from afterimage_video.output.scene.geometry import DEFAULT_DISTANCE_M, DISTANCE_FLAG, parse_distance
+from afterimage_video.output.scene.writer import check_distance_use
+from afterimage_video.output.timing.timeline import Timeline, Timing, plan
 from afterimage_video.output.writers.previews import timeline_seconds
 from afterimage_video.output.writers.stills import png_bytes
 from afterimage_video.perception.previews import Seconds
@@ -28,6 +35,7 @@ Progress = Callable[[str], None]
 
 __all__ = [
     "Progress",
+    "check_distance_use",
     "check_output_folder",
     "contact_sheet_image",
     "player_page",
@@ -39,6 +47,9 @@ __all__ = [
     "write_player",
     "write_sequence",
     "write_text",
+    "write_xr",
+    "xr_distance_of",
+    "xr_page",
 ]
 
 
@@ -63,11 +74,28 @@ def write_sequence(
     output: Path | None = None,
     stills: Path | None = None,
     progress: Progress | None = None,
+    xr_distance: Fraction | None = None,
 ) -> tuple[str, ...]:
-    """The video (its format from the suffix) with its manifest, and/or the stills, exactly as
-    `render PRESET -o OUTPUT --stills STILLS` writes them; returns the notes."""
-    request = replace(request_for(options, output, stills), progress=progress)
+    """The video or glTF scene (its format from the suffix) with its manifest, and/or the
+    stills, exactly as `render PRESET -o OUTPUT --stills STILLS [--xr-distance D]` writes
+    them; returns the notes."""
+    request = request_for(options, output, stills)
+    request = replace(request, progress=progress, xr_distance=xr_distance)
     return export(settings, request)
+
+
+def xr_distance_of(value: float | str) -> Fraction:
+    """A distance in metres given in Python (2, 0.6, "2.5m") as --xr-distance reads its text:
+    a float by its shortest decimal (0.6 is 3/5, as "0.6" is), within the same bounds and
+    with the same messages."""
+    if isinstance(value, str):
+        return parse_distance(value)
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        message = f"{DISTANCE_FLAG} {value!r}: give the distance in metres, e.g. 1 or 0.6"
+        raise InputError(message)
+    number = value if isinstance(value, int) else float(value)
+    # 1e-05 written out as 0.00001: the bounds' message rather than the form's.
+    return parse_distance(format(Decimal(repr(number)), "f"))
 
 
 def _text_writer(text: str) -> Callable[[Path], None]:
@@ -96,11 +124,38 @@ def write_player(path: Path, rendered: Rendered, options: SequenceOptions, title
     write_text(path, player_page(rendered, options, title))
 
 
+def _page_timing(options: SequenceOptions) -> Timing:
+    """A page's timing: the video's, played `loop` times (once when not set)."""
+    return replace(request_for(options, None, None).timing, plays=options.loop or 1)
+
+
 def player_page(rendered: Rendered, options: SequenceOptions, title: str) -> str:
     from afterimage_video.web.player import player_html
 
-    timing = replace(request_for(options, None, None).timing, plays=options.loop or 1)
-    return player_html(rendered, timing, title)
+    return player_html(rendered, _page_timing(options), title)
+
+
+def xr_page(
+    rendered: Rendered, options: SequenceOptions, title: str, distance: Fraction | None = None
+) -> str:
+    """The page of `xr PRESET -o PATH [--xr-distance D]`: the player's with a WebXR session,
+    its quads `distance` metres away (None: 1 m) at the visual angle of the viewing."""
+    from afterimage_video.output.pictures.exhibition import Exhibition
+    from afterimage_video.web.xr import xr_html
+
+    timing, viewing = _page_timing(options), options.viewing
+    return xr_html(rendered, timing, title, Exhibition(), viewing, distance or DEFAULT_DISTANCE_M)
+
+
+def write_xr(
+    path: Path,
+    rendered: Rendered,
+    options: SequenceOptions,
+    title: str,
+    distance: Fraction | None = None,
+) -> None:
+    """The xr page of `xr PRESET -o PATH`, written all or nothing."""
+    write_text(path, xr_page(rendered, options, title, distance))
 
 
 def contact_sheet_image(rendered: Rendered, predicted: tuple[RGB, ...] = ()) -> RGB:

@@ -25,6 +25,7 @@ from afterimage_video.api.cache import RenderCache, weight_of
 from afterimage_video.api.document import DEFAULT_TITLE, parsed, preset_toml, sequence_document
 from afterimage_video.api.outputs import (
     Progress,
+    check_distance_use,
     contact_sheet_image,
     player_page,
     png_bytes,
@@ -33,6 +34,8 @@ from afterimage_video.api.outputs import (
     write_player,
     write_sequence,
     write_text,
+    write_xr,
+    xr_distance_of,
 )
 from afterimage_video.arrays import RGB
 from afterimage_video.errors import InputError
@@ -211,18 +214,28 @@ class Sequence:
         )
 
     # Outputs, each written all or nothing, as render writes them.
-    def save(self, path: str | Path, progress: Progress | None = None) -> tuple[str, ...]:
-        """The video (.mp4, .mov, .mkv, .gif, ...; with its manifest .json), the player page
-        (.html) or the preset (.toml), by the suffix; returns render's notes."""
+    def save(
+        self,
+        path: str | Path,
+        progress: Progress | None = None,
+        xr_distance: float | str | None = None,
+    ) -> tuple[str, ...]:
+        """The video (.mp4, .mov, .mkv, .gif, ...; with its manifest .json), the glTF scene
+        (.glb, .gltf; its quads `xr_distance` metres away, render's --xr-distance, 1 m when
+        None), the player page (.html) or the preset (.toml), by the suffix; returns
+        render's notes."""
         target = Path(path)
         suffix = target.suffix.lower()
+        distance = None if xr_distance is None else xr_distance_of(xr_distance)
+        if suffix in (PRESET_SUFFIX, *PLAYER_SUFFIXES):
+            check_distance_use(suffix.removeprefix("."), distance)
         if suffix == PRESET_SUFFIX:
             write_text(target, self.preset_text(target.parent))
             return ()
         if suffix in PLAYER_SUFFIXES:
             self.player(target)
             return self.notes
-        notes = write_sequence(self.render_settings, self.options, target, None, progress)
+        notes = write_sequence(self.render_settings, self.options, target, None, progress, distance)
         return (*display_notes(self.options), *notes)
 
     def save_stills(self, folder: str | Path) -> tuple[str, ...]:
@@ -234,6 +247,14 @@ class Sequence:
     def player(self, path: str | Path) -> None:
         """The player page (the player command): the sequence at 1:1 device pixels."""
         write_player(Path(path), self.rendered, self.options, self.title)
+
+    def xr(self, path: str | Path, xr_distance: float | str | None = None) -> tuple[str, ...]:
+        """The WebXR page (the xr command): head-locked in a headset, its quads `xr_distance`
+        metres away (--xr-distance; 1 m when None) at the visual angle of the viewing; the
+        player in a plain browser. Returns render's notes."""
+        distance = None if xr_distance is None else xr_distance_of(xr_distance)
+        write_xr(Path(path), self.rendered, self.options, self.title, distance)
+        return self.notes
 
     def preset_text(self, folder: Path | None = None) -> str:
         """The preset file of this sequence; its file names relative to `folder` where they
