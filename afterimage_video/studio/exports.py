@@ -1,8 +1,9 @@
 """The studio's exports: each a job in a thread of its own, written into --out by the writers
-of `render` and `player`, its stage told to the page as it goes.
+of `render`, `player` and `xr`, its stage told to the page as it goes.
 
 The file's name is the server's: the sequence's word or drawing, its rule set and seed
-(``hello-f6-seed1.mp4``), made safe. A preset is written with its files named as stored
+(``hello-f6-seed1.mp4``), made safe; the xr page's ends in ``-xr.html``, beside the
+player page's ``.html``. A preset is written with its files named as stored
 in the folder (``files/...``), so that ``render OUT/NAME.toml`` renders what the studio
 showed: the same stills to the byte, the same video frame for frame.
 """
@@ -22,8 +23,16 @@ from afterimage_video.api.sequence import Sequence
 from afterimage_video.errors import AfterimageError, InternalError
 from afterimage_video.studio.workspace import Workspace, safe_stem
 
-# Each export the page offers and the suffix of the file it writes.
-FORMATS = {"mp4": ".mp4", "gif": ".gif", "mov": ".mov", "player": ".html", "preset": ".toml"}
+# Each export the page offers and the end of the name of the file it writes.
+FORMATS = {
+    "mp4": ".mp4",
+    "gif": ".gif",
+    "mov": ".mov",
+    "glb": ".glb",  # the glTF scene of `render -o NAME.glb`, with its manifest
+    "player": ".html",
+    "xr": "-xr.html",  # the WebXR page of `xr -o NAME-xr.html`
+    "preset": ".toml",
+}
 
 
 def export_stem(settings: Mapping[str, Any]) -> str:
@@ -71,10 +80,13 @@ class Job:
 def write_export(
     seq: Sequence, fmt: str, path: Path, tell: Callable[[str], None]
 ) -> tuple[str, ...]:
-    """One export of the sequence, as render (or player) writes it."""
+    """One export of the sequence, as render (or player, or xr) writes it."""
     if fmt == "preset":
         tell("writing the preset")
         return seq.save(path)
+    if fmt == "xr":
+        tell("writing the xr page")
+        return seq.xr(path)
     return seq.save(path, progress=tell)
 
 

@@ -12,8 +12,8 @@
  *   last_server_cpu_ms  the processor time the server took for it (all its threads)
  *   error          the message shown (the command line's), or null
  *   audit          the audit of the images shown (`audit --json`), OCR once it is done
- *   export(format) "mp4", "gif", "mov", "player" or "preset": a Promise of the written
- *                  file's name in the studio's folder (--out)
+ *   export(format) "mp4", "gif", "mov", "glb", "player", "xr" or "preset": a Promise of
+ *                  the written file's name in the studio's folder (--out)
  *   play()         plays full screen; a Promise of the player's run
  *   undo(), redo() as Ctrl-Z and Ctrl-Shift-Z
  */
@@ -788,7 +788,7 @@
   $("redo").addEventListener("click", redo);
   $("play").addEventListener("click", () => void play());
   $("open-preset").addEventListener("change", () => void openPreset());
-  for (const format of ["mp4", "gif", "mov", "player", "preset"]) {
+  for (const format of ["mp4", "gif", "mov", "glb", "player", "xr", "preset"]) {
     $(`export-${format}`).addEventListener("click", () => exportAs(format).catch(() => {}));
   }
   document.addEventListener("keydown", (event) => {

@@ -288,3 +288,67 @@ def test_chromium_shows_every_image_with_the_greys_of_the_render(page: Page) -> 
         shown = rgba.reshape(image.shape[0], image.shape[1], 4)
         assert np.array_equal(shown[..., :3], image), name
         assert (shown[..., 3] == 255).all(), name
+
+
+def command(*argv: str) -> None:
+    done = subprocess.run(
+        [sys.executable, "-m", "afterimage_video", *argv], capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+
+
+def downloaded(page: Page, name: str) -> bytes:
+    """The file the export's link offers, downloaded as a user downloads it."""
+    link = page.locator("#exports a", has_text=name)
+    assert link.get_attribute("download") == name
+    with page.expect_download() as download:
+        link.click()
+    return Path(download.value.path()).read_bytes()
+
+
+@pytest.mark.slow  # two subprocesses and a second page: about 6 s
+def test_the_gltf_scene_and_the_xr_page_export_as_render_and_xr_write_them(
+    page: Page, studio: Studio, tmp_path: Path
+) -> None:
+    # A long bias: the xr page's bias stays up while its pixels are read.
+    settings = {"title": "t", "targets": [{"text": "hi"}], "rules": "f6", "seed": 21}
+    settings |= {"size": "400x300", "bias_seconds": 60, "trigger_seconds": 1}
+    page.evaluate(f"afterimageStudio.set({json.dumps(settings)})")
+    assert page.evaluate("afterimageStudio.state") == "ready"
+    page.click("#export-glb")  # as a user asks for it
+    link = page.locator("#exports a", has_text="hi-f6-seed21.glb")
+    link.wait_for(timeout=60000)
+    assert page.evaluate("afterimageStudio.export('xr')") == "hi-f6-seed21-xr.html"
+    assert page.evaluate("afterimageStudio.export('player')") == "hi-f6-seed21.html"
+    preset = studio.out / page.evaluate("afterimageStudio.export('preset')")
+    glb, xr = studio.out / "hi-f6-seed21.glb", studio.out / "hi-f6-seed21-xr.html"
+    assert downloaded(page, glb.name) == glb.read_bytes()
+    assert downloaded(page, xr.name) == xr.read_bytes()
+    command("render", str(preset), "-o", str(tmp_path / "render.glb"))
+    assert glb.read_bytes() == (tmp_path / "render.glb").read_bytes()  # to the byte
+    command("xr", str(preset), "-o", str(tmp_path / "xr.html"))
+    assert xr.read_text() == (tmp_path / "xr.html").read_text()
+    player = (studio.out / "hi-f6-seed21.html").read_text()
+    assert "xr-canvas" in xr.read_text() and "xr-canvas" not in player  # two pages, both kept
+
+    # Opened in Chromium under its own Content-Security-Policy, without a headset: it says
+    # so, and plays as the player does, the bias's pixels on screen.
+    from pages_helpers import canvas_pixels, wait_onset
+
+    context = page.context.browser.new_context(viewport={"width": 600, "height": 400})
+    try:
+        opened = context.new_page()
+        errors: list[str] = []
+        opened.on("pageerror", lambda error: errors.append(str(error)))
+        opened.goto(xr.as_uri())
+        opened.wait_for_selector("body[data-xr-state=unsupported]", state="attached")
+        opened.wait_for_selector("body[data-state=ready]", state="attached")
+        assert "No VR here" in opened.inner_text("#xr-status")
+        opened.keyboard.press("Space")
+        wait_onset(opened, "bias")
+        from afterimage_video.api.sequence import Sequence
+
+        assert np.array_equal(canvas_pixels(opened), Sequence(settings, Path(".")).bias)
+        assert errors == []
+    finally:
+        context.close()

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from errorlines import the_error_line
 from PIL import Image
 from studio_helpers import Studio, start_studio, stop_studio
 
@@ -341,3 +342,46 @@ def test_an_export_that_ffmpeg_crashes_on_is_told_as_a_fault_with_its_command(
     assert printed.startswith("Traceback (most recent call last):")
     assert job["error"] in printed
     assert list((tmp_path / "out").glob("*.mp4")) == []  # nothing half-written
+
+
+def export_answer(studio: Studio, settings: dict[str, object], fmt: str) -> dict:
+    body = json.dumps({"settings": settings, "format": fmt}).encode()
+    status, answer = studio.request("POST", "/api/export", body, studio.own_headers())
+    assert status == 200
+    found: dict = json.loads(answer)
+    return found
+
+
+def test_a_scene_or_xr_export_of_bad_settings_gets_the_command_lines_message(
+    studio: Studio, tmp_path: Path
+) -> None:
+    unknown = export_answer(studio, HELLO, "obj")
+    assert not unknown["ok"]
+    assert unknown["error"]["message"] == (
+        "export format 'obj': give one of mp4, gif, mov, glb, player, xr, preset"
+    )
+    for fmt in ("glb", "xr"):
+        answer = export_answer(studio, {**HELLO, "seed": -1}, fmt)
+        assert not answer["ok"] and answer["error"]["field"] == "seed"
+        assert answer["error"]["message"].startswith("key 'seed': seed -1 is outside 0..")
+    # A word too wide for the grid fails as the export renders it: the job says what
+    # render says, and nothing is written.
+    word = "helloworldlongword"
+    said = subprocess.run(
+        [sys.executable, "-m", "afterimage_video", "render", "--text", word, "-o", "x.glb"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+    )
+    assert said.returncode == 2
+    message = the_error_line(said.stderr).removeprefix("afterimage-video: error: ")
+    for fmt in ("glb", "xr"):
+        job = export_answer(studio, {**HELLO, "targets": [{"text": word}]}, fmt)["job"]
+        for _ in range(600):
+            if job["state"] != "running":
+                break
+            time.sleep(0.1)
+            answer = studio.request("GET", f"/api/jobs/{job['id']}", headers=studio.own_headers())
+            job = json.loads(answer[1])
+        assert (job["state"], job["error"], job["download"]) == ("error", message, None)
+    assert list(studio.out.glob("helloworldlongword*")) == []
