@@ -1,5 +1,6 @@
 """What the studio's page shows for its settings: every image, the audit, the rule set's
-diagram, or the command line's message for what is wrong and the input it is about.
+diagram (in colour each channel's), or the command line's message for what is wrong and the
+input it is about.
 
 An update renders through :class:`afterimage_video.api.sequence.Sequence` with a
 shared :class:`~afterimage_video.api.cache.RenderCache`: a change that leaves the
@@ -36,6 +37,8 @@ from afterimage_video.studio.workspace import FILES, Workspace
 if TYPE_CHECKING:
     from afterimage_video.perception.audit import Audit
     from afterimage_video.perception.colour import ColourAudit
+    from afterimage_video.rules.colour import ChannelRules
+    from afterimage_video.rules.ruleset import RuleSet
 
 CALLED = "studio"
 # A file name the studio made: files/STEM-HASH.SUFFIX, a font's #N after it.
@@ -137,6 +140,19 @@ def audit_json(audit: Audit | ColourAudit) -> dict[str, Any]:
     return document
 
 
+def channel_groups(colour: ChannelRules) -> list[tuple[RuleSet, str]]:
+    """Each distinct rule set of a colour rule set, first channel first, with the names of
+    the channels that have it: [(f6, "red and blue"), (f2, "green")]."""
+    channels: dict[RuleSet, list[str]] = {}
+    for rules, name in zip(colour.rules, colour.channel_names, strict=True):
+        channels.setdefault(rules, []).append(name)
+    return [(rules, _joined(names)) for rules, names in channels.items()]
+
+
+def _joined(names: list[str]) -> str:
+    return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} and {names[-1]}"
+
+
 def digest_of(url: str) -> str:
     return url.removeprefix("/img/").removesuffix(".png")
 
@@ -179,14 +195,24 @@ class Live:
                 self.by_digest[digest] = png
         return f"/img/{digest}.png"
 
-    def diagram_url(self, seq: Sequence) -> str:
+    def diagram_url(self, rules: RuleSet) -> str:
         from afterimage_video.rules.diagrams import diagram, scene_png
 
-        rules = seq.render_settings.rules
         drawn = self.pngs.get(
             ("diagram", rules), lambda: studio_png(scene_png(diagram(rules), 1.0))
         )
         return self.address(drawn)
+
+    def diagrams(self, seq: Sequence) -> list[dict[str, str]]:
+        """The rule sets' diagrams: in grey the one; in colour one a distinct rule set,
+        captioned by the channels that have it ("red and blue")."""
+        colour = seq.render_settings.colour
+        if colour is None:
+            return [{"url": self.diagram_url(seq.render_settings.rules), "caption": ""}]
+        return [
+            {"url": self.diagram_url(rules), "caption": caption}
+            for rules, caption in channel_groups(colour)
+        ]
 
     def images(self, seq: Sequence) -> dict[str, Future[str]]:
         """Every image's address, to come. The PNGs are compressed in a pool of two threads
@@ -238,7 +264,7 @@ class Live:
             "ok": True,
             "images": images,
             "inline": self.inline(images, have),
-            "diagram": self.diagram_url(seq),
+            "diagrams": self.diagrams(seq),
             "audit": audit,
             "notes": list(seq.notes),
             "frames": seq.frame_count,

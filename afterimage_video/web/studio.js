@@ -23,9 +23,10 @@
  * @typedef {Record<string, any>} Settings
  * @typedef {{message: string, field: string}} Problem
  * @typedef {{ok: boolean, error?: Problem, images?: Record<string, string>,
- *   diagram?: string, audit?: any, notes?: string[], frames?: number, size?: number[],
+ *   diagrams?: Diagram[], audit?: any, notes?: string[], frames?: number, size?: number[],
  *   server_ms?: number, server_cpu_ms?: number, shown_scale?: number,
  *   inline?: Record<string, string>}} Update
+ * @typedef {{url: string, caption: string}} Diagram a rule set's, captioned by its channels
  * @typedef {{version: number, resolve: () => void}} Waiter
  */
 
@@ -508,11 +509,7 @@
         loading.push(img.decode().catch(() => {}));
       }
     }
-    const diagram = $("diagram");
-    if (update.diagram && diagram.getAttribute("src") !== update.diagram) {
-      diagram.src = update.diagram;
-      loading.push(diagram.decode().catch(() => {}));
-    }
+    loading.push(...showDiagrams(update.diagrams || []));
     await Promise.all(loading);
     await new Promise((resolve) => {
       requestAnimationFrame(() => resolve(null));
@@ -525,6 +522,46 @@
       `${size[0]} x ${size[1]} px, ${update.frames} frames${shrunk}`,
       ...(update.notes || []),
     ].join("; ");
+  }
+
+  /**
+   * The rule sets' diagrams: in grey the one, #diagram; in colour one a distinct rule set,
+   * #diagram-1, #diagram-2, ..., each captioned by the channels that have it.
+   * @param {Diagram[]} diagrams @returns {Promise<void>[]} the new images' decoding
+   */
+  function showDiagrams(diagrams) {
+    const box = $("diagrams");
+    const grey = diagrams.length === 1 && !diagrams[0].caption;
+    const ids = grey ? ["diagram"] : diagrams.map((_, k) => `diagram-${k + 1}`);
+    // The channels' captions say which figures there are: redrawn only when they change.
+    const layout = JSON.stringify(diagrams.map((diagram) => diagram.caption));
+    if (box.dataset.layout !== layout) {
+      box.replaceChildren(...diagrams.map((diagram, k) => diagramFigure(ids[k], diagram.caption)));
+      box.dataset.layout = layout;
+    }
+    const loading = [];
+    for (const [k, diagram] of diagrams.entries()) {
+      const img = $(ids[k]);
+      if (img.getAttribute("src") !== diagram.url) {
+        img.src = diagram.url;
+        loading.push(img.decode().catch(() => {}));
+      }
+    }
+    return loading;
+  }
+
+  /** @param {string} id @param {string} caption @returns {HTMLElement} */
+  function diagramFigure(id, caption) {
+    const img = document.createElement("img");
+    img.id = id;
+    img.className = "diagram";
+    img.alt = caption ? `the rule set's diagram: ${caption}` : "the rule set's diagram";
+    if (!caption) return img; // grey: the one diagram, as it always was
+    const element = document.createElement("figure");
+    const said = document.createElement("figcaption");
+    said.textContent = caption;
+    element.append(img, said);
+    return element;
   }
 
   const CAPTIONS = {

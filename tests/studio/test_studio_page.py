@@ -352,3 +352,50 @@ def test_the_gltf_scene_and_the_xr_page_export_as_render_and_xr_write_them(
         assert errors == []
     finally:
         context.close()
+
+
+def diagram_figures(page: Page) -> list[tuple[str, str]]:
+    """(id, caption) of each diagram shown, in order."""
+    found = page.evaluate(
+        "[...document.querySelectorAll('#diagrams img')].map((img) =>"
+        " [img.id, img.closest('figure')?.querySelector('figcaption')?.textContent ?? ''])"
+    )
+    return [(id_, caption) for id_, caption in found]
+
+
+@pytest.mark.slow
+def test_in_colour_each_channels_rule_set_shows_its_diagram(page: Page) -> None:
+    from afterimage_video.rules.diagrams import diagram, scene_png
+    from afterimage_video.rules.ruleset import BUILTIN_RULE_SETS
+
+    def shown(id_: str) -> np.ndarray[Any, Any]:
+        return fetched_image(page, page.get_attribute(f"#{id_}", "src") or "")
+
+    def drawn(name: str) -> np.ndarray[Any, Any]:
+        return scene_png(diagram(BUILTIN_RULE_SETS[name]), 1.0)
+
+    small = {"title": "t", "targets": [{"text": "hi"}], "seed": 1, "size": "400x300"}
+    page.evaluate(f"afterimageStudio.set({json.dumps(small | {'rules': 'f3'})})")
+    assert diagram_figures(page) == [("diagram", "")]  # grey: the one, as before
+    assert np.array_equal(shown("diagram"), drawn("f3"))
+    page.evaluate(
+        f"afterimageStudio.set({json.dumps(small | {'rules': 'f6,f2,f3', 'channels': 'rgb'})})"
+    )
+    assert page.evaluate("afterimageStudio.error") is None
+    assert diagram_figures(page) == [
+        ("diagram-1", "red"),
+        ("diagram-2", "green"),
+        ("diagram-3", "blue"),
+    ]
+    for id_, name in (("diagram-1", "f6"), ("diagram-2", "f2"), ("diagram-3", "f3")):
+        assert np.array_equal(shown(id_), drawn(name)), id_
+    page.fill("#channel-rules", "f6,f2,f6")  # one rule set in two channels: one diagram
+    page.wait_for_function("afterimageStudio.settings.rules === 'f6,f2,f6'")
+    settle(page)
+    assert diagram_figures(page) == [("diagram-1", "red and blue"), ("diagram-2", "green")]
+    assert np.array_equal(shown("diagram-2"), drawn("f2"))
+    page.evaluate(f"afterimageStudio.set({json.dumps(small | {'rules': 'f6', 'channels': 'lms'})})")
+    assert diagram_figures(page) == [("diagram-1", "L, M and S")]
+    page.evaluate(f"afterimageStudio.set({json.dumps(small | {'rules': 'f6'})})")
+    assert diagram_figures(page) == [("diagram", "")]
+    assert np.array_equal(shown("diagram"), drawn("f6"))
