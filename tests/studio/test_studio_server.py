@@ -10,6 +10,7 @@ import sys
 import time
 import tomllib
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -190,18 +191,22 @@ def test_colour_settings_render_in_colour_and_audit_every_view(studio: Studio) -
         assert not answer["ok"] and answer["error"]["field"] == key, answer
 
 
-def exported(studio: Studio, settings: dict[str, object], fmt: str) -> Path:
-    """An export asked for as the page asks, waited for; the file it wrote."""
-    body = json.dumps({"settings": settings, "format": fmt}).encode()
-    _, answer = studio.request("POST", "/api/export", body, studio.own_headers())
-    job = json.loads(answer)["job"]
+def finished(studio: Studio, job: dict[str, Any]) -> dict[str, Any]:
+    """An export's job once it is no longer running (a minute at most), as the page polls it."""
     for _ in range(600):
         if job["state"] != "running":
             break
         time.sleep(0.1)
-        job = json.loads(
-            studio.request("GET", f"/api/jobs/{job['id']}", headers=studio.own_headers())[1]
-        )
+        answer = studio.request("GET", f"/api/jobs/{job['id']}", headers=studio.own_headers())
+        job = json.loads(answer[1])
+    return job
+
+
+def exported(studio: Studio, settings: dict[str, object], fmt: str) -> Path:
+    """An export asked for as the page asks, waited for; the file it wrote."""
+    body = json.dumps({"settings": settings, "format": fmt}).encode()
+    _, answer = studio.request("POST", "/api/export", body, studio.own_headers())
+    job = finished(studio, json.loads(answer)["job"])
     assert job["state"] == "done", job
     return studio.out / job["file"]
 
@@ -321,13 +326,7 @@ def test_an_export_that_ffmpeg_crashes_on_is_told_as_a_fault_with_its_command(
         settings = {**HELLO, "size": "320x240", "square": 16}
         body = json.dumps({"settings": settings, "format": "mp4"}).encode()
         answer = studio.request("POST", "/api/export", body, studio.own_headers())
-        job = json.loads(answer[1])["job"]
-        for _ in range(600):
-            if job["state"] != "running":
-                break
-            time.sleep(0.1)
-            answer = studio.request("GET", f"/api/jobs/{job['id']}", headers=studio.own_headers())
-            job = json.loads(answer[1])
+        job = finished(studio, json.loads(answer[1])["job"])
         rendered = studio.request("POST", "/api/render", render_body(HELLO), studio.own_headers())
     finally:
         status, printed = stop_studio(studio)
@@ -376,12 +375,8 @@ def test_a_scene_or_xr_export_of_bad_settings_gets_the_command_lines_message(
     assert said.returncode == 2
     message = the_error_line(said.stderr).removeprefix("afterimage-video: error: ")
     for fmt in ("glb", "xr"):
-        job = export_answer(studio, {**HELLO, "targets": [{"text": word}]}, fmt)["job"]
-        for _ in range(600):
-            if job["state"] != "running":
-                break
-            time.sleep(0.1)
-            answer = studio.request("GET", f"/api/jobs/{job['id']}", headers=studio.own_headers())
-            job = json.loads(answer[1])
+        job = finished(
+            studio, export_answer(studio, {**HELLO, "targets": [{"text": word}]}, fmt)["job"]
+        )
         assert (job["state"], job["error"], job["download"]) == ("error", message, None)
     assert list(studio.out.glob("helloworldlongword*")) == []
