@@ -44,7 +44,7 @@ def checked_colour(value: Any, where: str) -> str:
     if not isinstance(value, str):
         message = f'{where} {value!r} is not a CSS colour (a string such as "red")'
         raise InputError(message)
-    from afterimage_video.shapes.colour import css_colour
+    from afterimage_video.shapes.svg.csscolour import css_colour
 
     css_colour(value, where)
     return value

@@ -30,7 +30,7 @@ from afterimage_video.channels import Basis, from_display, to_display
 from afterimage_video.errors import FitError, ShapeError
 from afterimage_video.grid import Geometry
 from afterimage_video.shapes.lightness import nearest_levels
-from afterimage_video.shapes.svg.csscolour import parse_colour
+from afterimage_video.shapes.svg.csscolour import css_colour
 from afterimage_video.shapes.target import (
     GridTarget,
     ImageTarget,
@@ -66,19 +66,6 @@ class TargetColours:
 
     text: str | None = None
     background: str | None = None
-
-
-def css_colour(text: str, what: str) -> RGB:
-    """A flat CSS colour's sRGB values, or an error naming the option it was given to."""
-    colour = parse_colour(text)
-    if colour is None or colour.alpha < 1:
-        problem = "is partly transparent" if colour is not None else "is not a CSS colour"
-        message = (
-            f"{what} {text!r} {problem}; give a flat colour: a name (red), #rgb, #rrggbb,"
-            " rgb(255, 0, 0) or hsl(0, 100%, 50%)"
-        )
-        raise ShapeError(message)
-    return colour.red, colour.green, colour.blue
 
 
 def hex_colour(rgb: Sequence[float]) -> str:

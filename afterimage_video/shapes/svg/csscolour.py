@@ -23,6 +23,8 @@ from dataclasses import dataclass
 
 from PIL import ImageColor
 
+from afterimage_video.errors import ShapeError
+
 NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 COMPONENT_RE = re.compile(rf"({NUMBER})(%|deg|rad|grad|turn)?|(none)", re.IGNORECASE)
 FUNCTION_RE = re.compile(r"(rgba?|hsla?)\(\s*(.*?)\s*\)", re.IGNORECASE | re.DOTALL)
@@ -175,3 +177,16 @@ def parse_colour(text: str) -> Colour | None:
     if function is not None:
         return _function(function.group(1).lower(), function.group(2))
     return None
+
+
+def css_colour(text: str, what: str) -> tuple[float, float, float]:
+    """A flat CSS colour's sRGB values (0..255), or an error naming where it was given."""
+    colour = parse_colour(text)
+    if colour is None or colour.alpha < 1:
+        problem = "is partly transparent" if colour is not None else "is not a CSS colour"
+        message = (
+            f"{what} {text!r} {problem}; give a flat colour: a name (red), #rgb, #rrggbb,"
+            " rgb(255, 0, 0) or hsl(0, 100%, 50%)"
+        )
+        raise ShapeError(message)
+    return colour.red, colour.green, colour.blue
