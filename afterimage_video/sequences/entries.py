@@ -15,7 +15,7 @@ from typing import Any
 from afterimage_video.errors import ShapeError
 from afterimage_video.limits import DEFAULT_LETTER_HEIGHT, letter_height_problem
 from afterimage_video.shapes.fit import Offset
-from afterimage_video.shapes.grids.asciigrid import BACKGROUND, LegendValue
+from afterimage_video.shapes.grids.asciigrid import LegendValue, legend_value
 from afterimage_video.shapes.grids.patterns import (
     DIRECTIONS,
     PATTERNS,
@@ -40,7 +40,18 @@ ENTRY_KEYS = {
     "image": frozenset({"image", "fit", "offset", "thresholds", "background"}),
     "grid": frozenset({"grid", "legend", "offset", "background"}),
     "pattern": frozenset(
-        {"pattern", "period", "direction", "levels", "level", "symbol", "fit", "offset"}
+        {
+            "pattern",
+            "period",
+            "direction",
+            "levels",
+            "level",
+            "colours",
+            "colour",
+            "symbol",
+            "fit",
+            "offset",
+        }
     ),
 }
 KIND_NAMES = {
@@ -156,19 +167,17 @@ def _legend(entry: Mapping[str, Any], where: str) -> tuple[tuple[str, LegendValu
     if value is None:
         return None
     if not isinstance(value, dict) or not value:
-        message = f'{where}: \'legend\' must be a table such as {{"#" = 2, "." = 1}}'
+        message = (
+            f'{where}: \'legend\' must be a table such as {{"#" = 2, r = "#ff0000",'
+            ' "." = "background"}'
+        )
         raise ShapeError(message)
     pairs: list[tuple[str, LegendValue]] = []
     for character, rank in value.items():
         if len(character) != 1 or character in "\t\r\n":
             message = f"{where}: legend key {character!r} must be one character (not a tab)"
             raise ShapeError(message)
-        if rank != BACKGROUND and (not _is_int(rank) or rank < 1):
-            message = (
-                f"{where}: legend {character!r} = {rank!r}: give a level >= 1 or {BACKGROUND!r}"
-            )
-            raise ShapeError(message)
-        pairs.append((character, rank))
+        pairs.append((character, legend_value(rank, character, where)))
     return tuple(sorted(pairs))
 
 
@@ -269,6 +278,35 @@ def _levels(entry: Mapping[str, Any], where: str, kind: str) -> tuple[int, ...] 
     return tuple(int(v) for v in value)
 
 
+def _colours(entry: Mapping[str, Any], where: str, kind: str) -> tuple[str, ...] | None:
+    """A pattern's colours instead of its levels: 'colours' (a list), or 'colour' (solid)."""
+    from afterimage_video.shapes.svg.csscolour import css_colour
+
+    given = [key for key in ("level", "levels", "colour", "colours") if key in entry]
+    if len(given) > 1:
+        message = f"{where}: give one of {given[0]!r} and {given[1]!r}, not both"
+        raise ShapeError(message)
+    if "colour" in entry:
+        if kind != "solid":
+            message = f"{where}: 'colour' is for a solid pattern; a {kind} pattern takes 'colours'"
+            raise ShapeError(message)
+        value: Any = [entry["colour"]]
+    else:
+        value = entry.get("colours")
+        if value is None:
+            return None
+    if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
+        message = (
+            f"{where}: 'colours' must be a list of CSS colours such as"
+            f' ["#ff0000", "#00ffff"], not {value!r}'
+        )
+        raise ShapeError(message)
+    key = "colour" if "colour" in entry else "colours"
+    for colour in value:
+        css_colour(colour, f"{where}: {key!r}")
+    return tuple(value)
+
+
 def _pattern_entry(entry: Mapping[str, Any], where: str, base: Path) -> PatternTarget:
     kind = _string(entry, "pattern", where)
     if not is_pattern_kind(kind):
@@ -283,6 +321,7 @@ def _pattern_entry(entry: Mapping[str, Any], where: str, base: Path) -> PatternT
         period=_positive_int(entry, "period", where, 1),
         direction=direction,
         levels=_levels(entry, where, kind),
+        colours=_colours(entry, where, kind),
         symbol=_symbol(entry, where, base),
     )
 

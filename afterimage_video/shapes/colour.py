@@ -13,19 +13,21 @@ channel) on the background colour (default black, a1 in every channel).
 Drawings: each fill and stroke in its colour, on the background rectangle's, on
 ``--background-colour``, or else on black. Bitmaps: each cell's mean colour
 (transparent pixels and the parts of a cell outside the picture counting as
-the background colour). ASCII grids and patterns have levels, not colours:
-they are drawn at those levels in every channel alike.
+the background colour). ASCII grids: each legend colour as an SVG's fill, each
+level at that level in every channel, on the background level if one is
+given, else on ``--background-colour``, else on black. Patterns: their
+colours in turn, or their levels in every channel alike.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
-from afterimage_video.arrays import ColourGrid, Floats, Grid
+from afterimage_video.arrays import ColourGrid, Floats, Grid, Mask
 from afterimage_video.channels import Basis, from_display, to_display
 from afterimage_video.errors import FitError, ShapeError
 from afterimage_video.grid import Geometry
@@ -38,6 +40,7 @@ from afterimage_video.shapes.target import (
     SvgTarget,
     TargetSpec,
     TextTarget,
+    checked_level,
     target_layer,
 )
 
@@ -285,6 +288,126 @@ def _one_channel(pixels: np.ndarray[Any, Any], channel: int) -> np.ndarray[Any, 
     return single
 
 
+@dataclass(frozen=True)
+class ColourGridCells:
+    """A grid file's ranks in every channel (3, rows, columns), where its shape is drawn,
+    and the colours its rows use, each named for a note."""
+
+    ranks: ColourGrid
+    drawn: Mask
+    colours: tuple[tuple[str, RGB], ...]
+
+
+def _grid_cells(
+    spec: GridTarget, geometry: Geometry, context: ColourContext, background: Ranks
+) -> ColourGridCells:
+    """The grid's cells: its levels in every channel, its colours each channel's nearest."""
+    from afterimage_video.shapes.grids.asciigrid import (
+        LegendColour,
+        grid_layer,
+        grid_with_legend,
+        legend_levels,
+    )
+
+    grid, legend = grid_with_legend(spec.path, None if spec.legend is None else dict(spec.legend))
+    name, common = str(spec.path), min(context.levels)
+
+    def layer(levels: dict[str, int | str], level_count: int, channel: int) -> Any:
+        return grid_layer(
+            grid.lines,
+            name,
+            levels,
+            geometry,
+            level_count,
+            background[channel],
+            spec.offset,
+            grid.first_line,
+        )
+
+    # First as levels alone (each colour at a1), so that a level is checked against every
+    # channel's levels and any error is the one a grid of levels gives; then channel by channel.
+    drawn = layer(legend_levels(legend, lambda _: 1), common, 0).drawn
+
+    def level_in(channel: int) -> Callable[[LegendColour], int]:
+        return lambda colour: context.ranks_of(colour.rgb)[channel]
+
+    ranks = [
+        layer(legend_levels(legend, level_in(c)), context.levels[c], c).ranks for c in range(3)
+    ]
+    used = set("".join(grid.lines))
+    colours = tuple(
+        (f"{character!r} = {colour_name(value.rgb)}", value.rgb)
+        for character, value in sorted(legend.items())
+        if isinstance(value, LegendColour) and character in used
+    )
+    return ColourGridCells(np.stack(ranks), drawn, colours)
+
+
+def _grid_background(
+    spec: GridTarget, context: ColourContext
+) -> tuple[Ranks, list[tuple[str, RGB]]]:
+    """A grid's background: its level in every channel, or --background-colour, or black."""
+    if spec.background is None:
+        colour = context.option("--background-colour", BLACK)
+        return context.ranks_of(colour), [(f"the background colour {colour_name(colour)}", colour)]
+    if context.colours.background is not None:
+        message = (
+            f"{spec.label}: both the background level {spec.background} (--background-level or"
+            " 'background') and --background-colour set its background; give one"
+        )
+        raise ShapeError(message)
+    level = checked_level(spec.background, 1, min(context.levels), f"{spec.label}: background")
+    return (level, level, level), []
+
+
+def _grid_layer(spec: GridTarget, geometry: Geometry, context: ColourContext) -> ColourLayer:
+    background, named = _grid_background(spec, context)
+    cells = _grid_cells(spec, geometry, context, background)
+    if all(np.all(cells.ranks[c] == background[c]) for c in range(3)):
+        shown = colour_name(reachable_rgb(background, context.levels, context.basis))
+        message = (
+            f"{spec.label}: every cell is {shown}, the background's colour, so nothing would"
+            " show; give the legend other levels or colours, or another background"
+        )
+        raise ShapeError(message)
+    notes = merge_notes(spec.label, [*named, *cells.colours], context)
+    return ColourLayer(cells.ranks, tuple(notes))
+
+
+def _pattern_layer(spec: PatternTarget, geometry: Geometry, context: ColourContext) -> ColourLayer:
+    from afterimage_video.shapes.grids.patterns import pattern_ranks
+
+    common = min(context.levels)
+    if spec.colours is None:  # levels: the same in every channel
+        plain = target_layer(replace(spec, symbol=None), geometry, common).ranks
+        ranks, notes = np.stack([plain] * 3), []
+    else:
+        given = [
+            (colour_name(rgb), rgb) for rgb in (css_colour(c, spec.label) for c in spec.colours)
+        ]
+        cycle = [context.ranks_of(rgb) for _, rgb in given]
+        ranks = np.stack(
+            [
+                pattern_ranks(
+                    spec.kind, geometry, spec.period, spec.direction, [r[c] for r in cycle]
+                )
+                for c in range(3)
+            ]
+        )
+        notes = merge_notes(spec.label, given, context)
+    if spec.symbol is None:
+        return ColourLayer(ranks, tuple(notes))
+    if isinstance(spec.symbol, GridTarget):
+        cells = _grid_cells(spec.symbol, geometry, context, (1, 1, 1))
+        drawn, symbol_ranks = cells.drawn, cells.ranks
+        notes += merge_notes(spec.symbol.label, cells.colours, context)
+    else:  # other symbols are drawn at their levels in every channel alike
+        layer = target_layer(spec.symbol, geometry, common)
+        drawn, symbol_ranks = layer.drawn, np.stack([layer.ranks] * 3)
+        notes += layer.notes
+    return ColourLayer(np.where(drawn, symbol_ranks, ranks).astype(np.int64), tuple(notes))
+
+
 def colour_layer(spec: TargetSpec, geometry: Geometry, context: ColourContext) -> ColourLayer:
     """A target's levels in every channel (see module doc)."""
     if isinstance(spec, TextTarget):
@@ -293,9 +416,9 @@ def colour_layer(spec: TargetSpec, geometry: Geometry, context: ColourContext) -
         return _svg_layer(spec, geometry, context)
     if isinstance(spec, ImageTarget):
         return _image_layer(spec, geometry, context)
-    if isinstance(spec, GridTarget | PatternTarget):
-        common = min(context.levels)
-        layer = target_layer(spec, geometry, common)
-        return ColourLayer(np.stack([layer.ranks] * 3), layer.notes)
+    if isinstance(spec, GridTarget):
+        return _grid_layer(spec, geometry, context)
+    if isinstance(spec, PatternTarget):
+        return _pattern_layer(spec, geometry, context)
     message = f"{spec.label}: not a target kind that can be drawn in colour"
     raise ShapeError(message)

@@ -35,7 +35,7 @@ from afterimage_video.printable import word_shown
 from afterimage_video.shapes.fit import NO_OFFSET, Offset, no_cell_hint, place_drawing
 from afterimage_video.shapes.grids.patterns import Direction, PatternKind, overlay, pattern_ranks
 from afterimage_video.shapes.layer import Layer, uniform_level
-from afterimage_video.shapes.lightness import free_background, nearest_level
+from afterimage_video.shapes.lightness import free_background, nearest_level, rgb_lightness
 
 if TYPE_CHECKING:
     from afterimage_video.shapes.grids.asciigrid import LegendValue
@@ -113,13 +113,16 @@ SymbolTarget = TextTarget | SvgTarget | ImageTarget | GridTarget
 
 @dataclass(frozen=True)
 class PatternTarget:
-    """A built-in pattern cycling through `levels` (default a_1 and a_|A|), maybe with a symbol."""
+    """A built-in pattern cycling through `levels` (default a_1 and a_|A|), or through
+    `colours` (CSS colours, each at its nearest level: by lightness in grey, channel by
+    channel in colour), maybe with a symbol."""
 
     kind: PatternKind
     period: int = 1
     direction: Direction = "vertical"
     levels: tuple[int, ...] | None = None
     symbol: SymbolTarget | None = None
+    colours: tuple[str, ...] | None = None
 
     @property
     def label(self) -> str:
@@ -153,7 +156,7 @@ def checked_thresholds(values: list[float], what: str) -> tuple[float, ...]:
     return tuple(values)
 
 
-def _checked_level(value: int | None, default: int, levels: int, what: str) -> int:
+def checked_level(value: int | None, default: int, levels: int, what: str) -> int:
     level = default if value is None else value
     if not 1 <= level <= levels:
         message = f"{what} level {level} is outside 1..{levels}, the rule set's levels"
@@ -168,8 +171,8 @@ def coverage_to_ranks(coverage: Coverage, level: int, background: int) -> Grid:
 
 
 def _text_layer(spec: TextTarget, geometry: Geometry, levels: int) -> Layer:
-    level = _checked_level(spec.level, levels, levels, f"{spec.label}:")
-    background = _checked_level(spec.background, 1, levels, f"{spec.label}: background")
+    level = checked_level(spec.level, levels, levels, f"{spec.label}:")
+    background = checked_level(spec.background, 1, levels, f"{spec.label}: background")
     if level == background:
         message = f"{spec.label}: the word and its background are both at level {level}"
         raise ShapeError(message)
@@ -229,9 +232,9 @@ def _svg_layer(spec: SvgTarget, geometry: Geometry, levels: int, order: Sequence
         default = nearest_level(drawing.canvas, levels)
     else:
         default = free_background(order, {level for _, level in paints})
-    background = _checked_level(spec.background, default, levels, f"{spec.label}: background")
+    background = checked_level(spec.background, default, levels, f"{spec.label}: background")
     if spec.level is not None:
-        level = _checked_level(spec.level, 1, levels, f"{spec.label}:")
+        level = checked_level(spec.level, 1, levels, f"{spec.label}:")
         if level == background:
             message = f"{spec.label}: the shapes and their background are both at level {level}"
             raise ShapeError(message)
@@ -263,15 +266,15 @@ def _image_layer(spec: ImageTarget, geometry: Geometry, levels: int, order: Sequ
         raise ShapeError(message)
     what = f"{spec.label}: background"
     if spec.background is not None:  # checked before the image is read
-        _checked_level(spec.background, 1, levels, what)
+        checked_level(spec.background, 1, levels, what)
     cells = picture_cells(read_picture(spec.path), geometry, spec.fit, spec.offset)
     default = picture_background(cells, levels, order, spec.thresholds)
-    background = _checked_level(spec.background, default, levels, what)
+    background = checked_level(spec.background, default, levels, what)
     return cell_levels(cells, levels, background, spec.thresholds)
 
 
 def _grid_layer(spec: GridTarget, geometry: Geometry, levels: int) -> Layer:
-    background = _checked_level(spec.background, 1, levels, f"{spec.label}: background")
+    background = checked_level(spec.background, 1, levels, f"{spec.label}: background")
     legend = None if spec.legend is None else dict(spec.legend)
     from afterimage_video.shapes.grids.asciigrid import grid_file_layer  # grid files only: TOML
 
@@ -283,14 +286,24 @@ def _pattern_layer(
 ) -> Layer:
     default = (1,) if spec.kind == "solid" else (1, levels)
     cycle = default if spec.levels is None else spec.levels
+    if spec.colours is not None:
+        cycle = grey_pattern_levels(spec, levels)
     for level in cycle:
-        _checked_level(level, 1, levels, f"{spec.label}:")
+        checked_level(level, 1, levels, f"{spec.label}:")
     ranks = pattern_ranks(spec.kind, geometry, spec.period, spec.direction, cycle)
     notes: tuple[str, ...] = ()
     if spec.symbol is not None:
         symbol = target_layer(spec.symbol, geometry, levels, order)
         ranks, notes = overlay(ranks, symbol), symbol.notes
     return Layer(ranks=ranks, drawn=np.ones(geometry.shape, dtype=np.bool_), notes=notes)
+
+
+def grey_pattern_levels(spec: PatternTarget, levels: int) -> tuple[int, ...]:
+    """A pattern's colours in grey: each lightness at its nearest level, as an SVG fill's."""
+    from afterimage_video.shapes.svg.csscolour import css_colour
+
+    colours = spec.colours or ()
+    return tuple(nearest_level(rgb_lightness(*css_colour(c, spec.label)), levels) for c in colours)
 
 
 def target_layer(

@@ -48,7 +48,8 @@ TARGET_OPTIONS = (
         "pattern",
         "SPEC",
         "checkerboard[:PERIOD], stripes[:PERIOD][:vertical|horizontal] or solid:LEVEL;"
-        " add :A/B to choose the levels, e.g. checkerboard:2:1/3",
+        " add :A/B to choose the levels, e.g. checkerboard:2:1/3, or CSS colours,"
+        " e.g. checkerboard:2:red/cyan (solid:red)",
     ),
 )
 
@@ -142,8 +143,25 @@ parse_letter_height = number_argument(
 )
 
 
+def _pattern_colours(spec: str, part: str) -> tuple[str, ...] | None:
+    """'red/#00ffff': the colours a pattern cycles through; None where `part` is no colours."""
+    from afterimage_video.shapes.svg.csscolour import css_colour, parse_colour
+
+    colours = tuple(part.split("/"))
+    known = [parse_colour(colour) is not None for colour in colours]
+    if not any(known):
+        return None
+    if any(_short_digits(colour) for colour in colours):
+        message = f"--pattern {spec!r}: {part!r} mixes levels and colours; give one or the other"
+        raise ShapeError(message)
+    for colour in colours:  # one is a colour: the others must be too, and flat
+        css_colour(colour, f"--pattern {spec!r}: the colour")
+    return colours
+
+
 def parse_pattern(spec: str) -> PatternTarget:
-    """'checkerboard:2', 'stripes:3:horizontal', 'checkerboard:1:1/3', 'solid:2' to a pattern."""
+    """'checkerboard:2', 'stripes:3:horizontal', 'checkerboard:1:1/3', 'solid:2',
+    'checkerboard:1:red/cyan', 'solid:#ff0000' to a pattern."""
     kind, *parts = spec.split(":")
     if not is_pattern_kind(kind):
         message = f"--pattern {spec!r}: unknown pattern {kind!r}; use one of {', '.join(PATTERNS)}"
@@ -151,6 +169,7 @@ def parse_pattern(spec: str) -> PatternTarget:
     period: int | None = None
     direction: Direction = "vertical"
     levels: tuple[int, ...] | None = None
+    colours: tuple[str, ...] | None = None
     for part in parts:
         if _short_digits(part) and period is None and 1 <= int(part) <= MAX_SIDE:
             period = int(part)
@@ -158,17 +177,25 @@ def parse_pattern(spec: str) -> PatternTarget:
             direction = part
         elif all(_short_digits(level) for level in part.split("/")) and "/" in part:
             levels = tuple(int(level) for level in part.split("/"))
+        elif colours is None and (found := _pattern_colours(spec, part)) is not None:
+            colours = found
         else:
             message = (
                 f"--pattern {spec!r}: cannot read {part!r}; write NAME[:PERIOD][:DIRECTION][:A/B],"
                 f" a period of 1 to {MAX_SIDE} cells, e.g. checkerboard:2, stripes:2:horizontal,"
-                " checkerboard:1:1/3 or solid:2"
+                " checkerboard:1:1/3, checkerboard:1:red/cyan (CSS colours) or solid:2"
             )
             raise ShapeError(message)
+    if colours is not None and (levels is not None or (kind == "solid" and period is not None)):
+        message = f"--pattern {spec!r}: give levels or colours, not both"
+        raise ShapeError(message)
     if kind == "solid":
         # For a solid pattern the number is its level, not a period.
-        return PatternTarget("solid", levels=(period,) if period is not None else levels)
-    return PatternTarget(kind, period=period or 1, direction=direction, levels=levels)
+        level = (period,) if period is not None else levels
+        return PatternTarget("solid", levels=level, colours=colours)
+    return PatternTarget(
+        kind, period=period or 1, direction=direction, levels=levels, colours=colours
+    )
 
 
 @dataclass(frozen=True)

@@ -11,10 +11,14 @@ each starting with ``legend:``::
     .#oo#.
 
 A character is written as itself, or quoted (' ', ',') where it is a space, a
-comma, '=' or a quote; it stands for a level >= 1 or for ``background``. A
-legend (the file's, or a preset's ``legend`` table, which overrides the
-file's) replaces the default one: every character the rows use must be in
-it. Short lines are padded with background cells, whatever the legend, and
+comma, '=' or a quote; it stands for a level >= 1, for ``background``, or for a
+CSS colour (``r = #ff0000``, ``o = orange``, ``g = rgb(0, 128, 0)``). A colour
+is drawn as an SVG's fill is: in colour each channel takes its nearest level
+(:mod:`afterimage_video.shapes.colour`), in grey its lightness picks the
+nearest grey level (:mod:`afterimage_video.shapes.lightness`). A level is the
+same level in every channel. A legend (the file's, or a preset's ``legend``
+table, which overrides the file's) replaces the default one: every character
+the rows use must be in it. Short lines are padded with background cells, whatever the legend, and
 trailing empty lines ignored, so an editor that trims trailing spaces changes
 nothing. The block is not scaled: it is centred on the crosshair (an odd extra
 column or row falling right of / below it), moved by an offset, and must lie
@@ -26,7 +30,7 @@ rely on.
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -41,8 +45,19 @@ from afterimage_video.sourcefile import read_limited
 
 MAX_BYTES = 1024 * 1024
 BACKGROUND = "background"
-LegendValue = int | str
-DEFAULT_LEGEND: dict[str, LegendValue] = {str(rank): rank for rank in range(1, 10)} | {
+
+
+@dataclass(frozen=True)
+class LegendColour:
+    """A legend entry's colour: the CSS text as written, and its sRGB values (0..255)."""
+
+    text: str
+    rgb: tuple[float, float, float]
+
+
+LegendValue = int | str | LegendColour  # a level, BACKGROUND or a colour
+Level = int | str  # a level or BACKGROUND: a legend once its colours are levels
+DEFAULT_LEGEND: dict[str, Level] = {str(rank): rank for rank in range(1, 10)} | {
     ".": BACKGROUND,
     " ": BACKGROUND,
 }
@@ -58,9 +73,47 @@ class GridFile:
 
 
 LEGEND_PREFIX = "legend:"
+# A value is a word (2, background, #ff0000, red) or a CSS function, whose commas and
+# spaces stay inside its brackets: rgb(255, 0, 0).
 LEGEND_ENTRY_RE = re.compile(
-    r"""\s*(?:'([^\t\r\n])'|"([^\t\r\n])"|([^\s,='"]))\s*=\s*([^\s,]*)\s*(?:,|\Z)"""
+    r"""\s*(?:'([^\t\r\n])'|"([^\t\r\n])"|([^\s,='"]))\s*=\s*"""
+    r"""([^\s,(]*(?:\([^()]*\))?)\s*(?:,|\Z)"""
 )
+
+
+def legend_value(value: object, character: str, where: str) -> LegendValue:
+    """A legend entry's value: a level >= 1, BACKGROUND, or a flat CSS colour (as text)."""
+    if value == BACKGROUND:
+        return BACKGROUND
+    if isinstance(value, int) and not isinstance(value, bool) and value >= 1:
+        return value
+    if isinstance(value, str):
+        from afterimage_video.shapes.svg.csscolour import css_colour, parse_colour
+
+        if parse_colour(value) is not None:  # a colour, maybe refused as partly transparent
+            return LegendColour(value, css_colour(value, f"{where}: legend {character!r} ="))
+    message = (
+        f"{where}: legend {character!r} = {value!r}: give a level >= 1, {BACKGROUND!r} or a"
+        " CSS colour such as #ff0000 or red"
+    )
+    raise ShapeError(message)
+
+
+def legend_levels(
+    legend: Mapping[str, LegendValue], level_of: Callable[[LegendColour], int]
+) -> dict[str, Level]:
+    """The legend with every colour replaced by the level `level_of` picks for it."""
+    return {
+        character: level_of(value) if isinstance(value, LegendColour) else value
+        for character, value in legend.items()
+    }
+
+
+def grey_legend(legend: Mapping[str, LegendValue], levels: int) -> dict[str, Level]:
+    """In grey a colour's lightness picks the nearest level, as an SVG fill's does."""
+    from afterimage_video.shapes.lightness import nearest_level, rgb_lightness
+
+    return legend_levels(legend, lambda colour: nearest_level(rgb_lightness(*colour.rgb), levels))
 
 
 def parse_legend_line(text: str, where: str) -> list[tuple[str, LegendValue]]:
@@ -78,15 +131,8 @@ def parse_legend_line(text: str, where: str) -> list[tuple[str, LegendValue]]:
             raise ShapeError(message)
         character = match.group(1) or match.group(2) or match.group(3)
         value = match.group(4)
-        if value == BACKGROUND:
-            entries.append((character, BACKGROUND))
-        elif value.isdigit() and value.isascii() and int(value) >= 1:
-            entries.append((character, int(value)))
-        else:
-            message = (
-                f"{where}: legend {character!r} = {value!r}: give a level >= 1 or {BACKGROUND!r}"
-            )
-            raise ShapeError(message)
+        level = value.isdigit() and value.isascii() and int(value) >= 1
+        entries.append((character, int(value) if level else legend_value(value, character, where)))
         position = match.end()
     if not entries:
         message = f"{where}: an empty legend; write e.g. 'legend: # = 2, . = background'"
@@ -134,9 +180,7 @@ def _check_not_empty(lines: Sequence[str], name: str) -> None:
         raise ShapeError(message)
 
 
-def rows_for(
-    lines: tuple[str, ...], legend: Mapping[str, LegendValue], name: str
-) -> tuple[str, ...]:
+def rows_for(lines: tuple[str, ...], legend: Mapping[str, Level], name: str) -> tuple[str, ...]:
     """The rows under `legend`: trailing lines of blanks are no rows (an editor may add or
     trim them) unless the legend gives a space a level, where they are rows of that level."""
     rows = list(lines)
@@ -172,7 +216,7 @@ def read_grid_file(path: Path) -> GridFile:
 def grid_block(
     lines: tuple[str, ...],
     name: str,
-    legend: Mapping[str, LegendValue],
+    legend: Mapping[str, Level],
     levels: int,
     background: int,
     first_line: int = 1,
@@ -206,7 +250,7 @@ def grid_block(
 def grid_layer(
     lines: tuple[str, ...],
     name: str,
-    legend: Mapping[str, LegendValue],
+    legend: Mapping[str, Level],
     geometry: Geometry,
     levels: int,
     background: int,
@@ -238,15 +282,29 @@ def grid_file_layer(
     background: int,
     offset: Offset,
 ) -> Layer:
-    """A grid file on the grid; `legend` (a preset's) overrides the file's, which overrides
-    the default one."""
+    """A grid file on the grid, in grey (its colours at levels by lightness)."""
+    grid, found = grid_with_legend(path, legend)
+    return grid_layer(
+        grid.lines,
+        str(path),
+        grey_legend(found, levels),
+        geometry,
+        levels,
+        background,
+        offset,
+        grid.first_line,
+    )
+
+
+def grid_with_legend(
+    path: Path, legend: Mapping[str, LegendValue] | None
+) -> tuple[GridFile, Mapping[str, LegendValue]]:
+    """A grid file and the legend its rows are read by: `legend` (a preset's) overrides the
+    file's, which overrides the default one."""
     grid = read_grid_file(path)
     if legend is None:
         legend = DEFAULT_LEGEND if grid.legend is None else dict(grid.legend)
-    name = str(path)
-    return grid_layer(
-        grid.lines, name, legend, geometry, levels, background, offset, grid.first_line
-    )
+    return grid, legend
 
 
 def format_grid(ranks: Grid) -> str:
