@@ -4,12 +4,16 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
 from clirun import run_main
+from errorlines import the_error_line
 from pagedata import decoded, page_data
 from PIL import Image
+
+from afterimage_video.grid import Geometry
 
 
 def test_rules_show_flags_a_colour_rule_set_whose_luminance_shows_the_trigger(
@@ -203,3 +207,157 @@ def test_a_displays_tuned_rule_set_is_each_channels_that_names_it(
         "display mine: rule sets per channel f6-mine (f6 as tuned on it), f2 (not tuned on this"
         " display: the paper's intensities), f6-mine (f6 as tuned on it)"
     ) in err
+
+
+F6 = {(1, 0.52, 1), (0, 0.25, 1), (0, 0.48, 2), (1, 0.74, 2)}
+
+
+def whole_cell_centres(still: Path, geometry: Geometry) -> np.ndarray[Any, Any]:
+    """Each whole cell's centre pixel away from the crosshair, (cells, 3), and which cells."""
+    pixels = np.asarray(Image.open(still).convert("RGB"))
+    m, (x0, y0) = geometry.square, geometry.origin
+    rows, columns = np.meshgrid(
+        np.arange(geometry.rows), np.arange(geometry.columns), indexing="ij"
+    )
+    ys, xs = rows * m + y0 + m // 2, columns * m + x0 + m // 2
+    cx, cy = geometry.centre
+    keep = (rows * m + y0 >= 0) & (columns * m + x0 >= 0) & (ys + m // 2 <= geometry.height)
+    keep &= xs + m // 2 <= geometry.width
+    keep &= ~((np.abs(ys - cy) <= 23) & (np.abs(xs - cx) <= 23))
+    return pixels[ys[keep], xs[keep]].astype(np.int64), keep
+
+
+def colour_grid_preset(folder: Path) -> Path:
+    (folder / "g.txt").write_text(
+        "legend: r = 1, c = 1\n"  # the preset's legend replaces this one
+        "rrrr....\nrrrr....\n....cccc\n....cccc\n....2222\n"
+    )
+    preset = folder / "p.toml"
+    preset.write_text(
+        'title = "t"\nchannels = "rgb"\nrules = "f6"\nsize = [400, 300]\nsquare = 25\n'
+        "blur = 13\nseed = 11\n"
+        'targets = [\n  { grid = "g.txt", legend = { r = "#ff0000", c = "cyan", 2 = 2,'
+        ' "." = "background" } },\n'
+        '  { pattern = "stripes", period = 2, colours = ["lime", "#ff00ff", "blue"] },\n]\n'
+    )
+    return preset
+
+
+def test_a_colour_grid_and_pattern_show_their_colours_levels_in_every_still(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    preset = colour_grid_preset(tmp_path)
+    status, _, err = run_main(
+        ["render", preset, "--stills", tmp_path / "s", "-o", tmp_path / "m.json"], capsys
+    )
+    assert status == 0, err
+    targets = [np.array(t) for t in json.loads((tmp_path / "m.json").read_text())["targets"]]
+    geometry = Geometry(400, 300, 25)
+    grid = targets[0][:, 4:9, 4:12]  # the 8 x 5 block, centred on the crosshair's corner
+    assert grid[:, 0, 0].tolist() == [2, 1, 1] and grid[:, 2, 4].tolist() == [1, 2, 2]
+    assert grid[:, 4, 4].tolist() == [2, 2, 2] and grid[:, 4, 0].tolist() == [1, 1, 1]
+    stripes = targets[1][:, 0, geometry.columns_left : geometry.columns_left + 6]
+    assert stripes.T.tolist() == [[1, 2, 1]] * 2 + [[2, 1, 2]] * 2 + [[1, 1, 2]] * 2
+    bias, keep = whole_cell_centres(tmp_path / "s" / "bias.png", geometry)
+    for k, ranks in enumerate(targets, 1):
+        shown, _ = whole_cell_centres(tmp_path / "s" / f"target-{k}.png", geometry)
+        trigger, _ = whole_cell_centres(tmp_path / "s" / f"trigger-{k}.png", geometry)
+        for channel in range(3):
+            rank = ranks[channel][keep]
+            assert np.array_equal(shown[:, channel], (rank - 1) * 255)  # a1 dark, a2 full
+            greys = bias[:, channel] / 255, np.round(trigger[:, channel] / 255, 2)
+            used = set(zip(*greys, rank.tolist(), strict=True))
+            assert used <= F6 and {r for *_, r in used} == {1, 2}
+    first = {p.name: p.read_bytes() for p in (tmp_path / "s").iterdir()}
+    status, _, _ = run_main(["render", preset, "--stills", tmp_path / "t"], capsys)
+    assert status == 0 and first == {p.name: p.read_bytes() for p in (tmp_path / "t").iterdir()}
+
+
+def test_a_pattern_takes_colours_on_the_command_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    argv = ["render", "--pattern", "checkerboard:1:red/#00ffff", "--size", "200x100"]
+    status, _, err = run_main([*argv, "--channels", "rgb", "-o", tmp_path / "c.json"], capsys)
+    assert status == 0, err
+    ranks = np.array(json.loads((tmp_path / "c.json").read_text())["targets"][0])
+    geometry = Geometry(200, 100, 25)
+    red = (
+        np.add.outer(np.arange(geometry.rows), np.arange(geometry.columns))
+        - geometry.rows_above
+        - geometry.columns_left
+    ) % 2 == 0
+    assert np.array_equal(ranks[0], np.where(red, 2, 1))
+    assert np.array_equal(ranks[1], np.where(red, 1, 2)) and np.array_equal(ranks[2], ranks[1])
+    # In grey the colours pick levels by lightness, as an SVG's fills: red a1, cyan a2.
+    status, _, err = run_main([*argv, "-o", tmp_path / "g.json"], capsys)
+    document = json.loads((tmp_path / "g.json").read_text())
+    assert status == 0 and "colour" not in document
+    assert np.array_equal(np.array(document["targets"][0]), np.where(red, 1, 2))
+
+
+@pytest.mark.parametrize(
+    ("grid", "entry", "extra", "named"),
+    [
+        (
+            "legend: r = #ff000080\nr\n",
+            "{ grid = 'g.txt' }",
+            [],
+            "g.txt line 1: legend 'r' = '#ff000080' is partly transparent",
+        ),
+        (
+            "legend: r = reddish\nr\n",
+            "{ grid = 'g.txt' }",
+            [],
+            "g.txt line 1: legend 'r' = 'reddish': give a level >= 1, 'background' or a CSS colour",
+        ),
+        (
+            "r.\n",
+            "{ grid = 'g.txt', legend = { r = 'rgb(300 0 0 / 0.5)' } }",
+            [],
+            "targets[1]: legend 'r' = 'rgb(300 0 0 / 0.5)' is partly transparent",
+        ),
+        (
+            "r.\n",
+            "{ pattern = 'stripes', colours = ['red', 'blurple'] }",
+            [],
+            "targets[1]: 'colours' 'blurple' is not a CSS colour",
+        ),
+        (
+            "legend: r = red, . = background\nr.\n",
+            "{ grid = 'g.txt', background = 2 }",
+            ["--background-colour", "white"],
+            "both the background level 2 (--background-level or 'background') and"
+            " --background-colour set its background",
+        ),
+    ],
+)
+def test_bad_grid_and_pattern_colours_fail_in_one_line_and_write_nothing(
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    grid: str,
+    entry: str,
+    extra: list[str],
+    named: str,
+) -> None:
+    (tmp_path / "g.txt").write_text(grid)
+    preset = tmp_path / "p.toml"
+    preset.write_text(f'title = "t"\nchannels = "rgb"\ntargets = [{entry}]\n')
+    output = tmp_path / "x.mp4"
+    status, _, err = run_main(["render", preset, *extra, "-o", output], capsys)
+    assert status == 2
+    assert named in the_error_line(err)
+    assert "Traceback" not in err
+    assert not output.exists() and not output.with_suffix(".json").exists()
+
+
+def test_a_bad_pattern_colour_on_the_command_line_is_named(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    for spec, named in (
+        ("checkerboard:1:red/blurple", "the colour 'blurple' is not a CSS colour"),
+        ("checkerboard:1:1/red", "'1/red' mixes levels and colours"),
+        ("solid:2:red", "give levels or colours, not both"),
+    ):
+        status, _, err = run_main(["render", "--pattern", spec, "-o", tmp_path / "x.mp4"], capsys)
+        assert status == 2 and f"--pattern {spec!r}: " in the_error_line(err) and named in err
+        assert not (tmp_path / "x.mp4").exists()

@@ -16,7 +16,7 @@ from afterimage_video.perception.previews import Seconds
 from afterimage_video.rendering.pipeline import RenderSettings, render
 from afterimage_video.rules.colour import channel_rules
 from afterimage_video.shapes.colour import TargetColours
-from afterimage_video.shapes.target import ImageTarget, PatternTarget, TextTarget
+from afterimage_video.shapes.target import GridTarget, ImageTarget, PatternTarget, TextTarget
 
 PAPER = Seconds(20.0, (5.0,))
 
@@ -136,3 +136,22 @@ def test_a_bias_that_shows_the_target_is_found_in_its_channel() -> None:
     verdict = audit.targets[0]
     assert verdict.leaking == ("bias",)
     assert "red" in verdict.images["bias"].seen_in
+
+
+def test_the_preview_shows_a_colour_grids_and_a_colour_patterns_colours(tmp_path: Path) -> None:
+    grid = tmp_path / "two.txt"
+    grid.write_text("legend: r = red, c = cyan, . = background\n" + "rrrrrr....cccccc\n" * 8)
+    targets = (
+        GridTarget(grid),
+        PatternTarget("checkerboard", period=4, colours=("red", "cyan")),
+    )
+    settings = RenderSettings(targets=targets, colour=channel_rules("f6"), seed=12)
+    rendered = render(settings)
+    for k, preview in enumerate(colour_previews(rendered, PAPER)):
+        ranks = np.kron(rendered.targets[k][0], np.ones((25, 25), dtype=np.int64))[:600, :800]
+        cyan = np.kron(rendered.targets[k][1] == 2, np.ones((25, 25), dtype=bool))[:600, :800]
+        pixels = preview.astype(np.float64)
+        red_cells, cyan_cells = pixels[ranks == 2].mean(axis=0), pixels[cyan].mean(axis=0)
+        # Red where the target is red, green and blue where it is cyan: each channel its own.
+        assert red_cells[0] > cyan_cells[0] + 20, k
+        assert cyan_cells[1] > red_cells[1] + 20 and cyan_cells[2] > red_cells[2] + 20, k

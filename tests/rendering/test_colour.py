@@ -27,7 +27,7 @@ from afterimage_video.rendering.pipeline import RenderSettings, render
 from afterimage_video.rules.colour import ChannelRules, channel_rules
 from afterimage_video.rules.ruleset import BUILTIN_RULE_SETS
 from afterimage_video.shapes.colour import TargetColours
-from afterimage_video.shapes.target import SvgTarget, TextTarget
+from afterimage_video.shapes.target import GridTarget, PatternTarget, SvgTarget, TextTarget
 
 SEEDS = 400
 GRID = (24, 32)
@@ -197,3 +197,147 @@ def test_an_svgs_fills_take_their_colours_and_merged_ones_are_named(tmp_path: Pa
         "#ff8000 and yellow (#ffff00) are all shown as yellow (#ffff00)" in note
         for note in rendered.notes
     )
+
+
+COLOUR_GRID = (
+    "legend: r = #ff0000, c = #00ffff, o = rgb(255, 160, 0), 2 = 2, . = background\n"
+    "........\n"
+    ".rrrccc.\n"
+    ".rrrccc.\n"
+    ".ooo222.\n"
+    "........\n"
+)
+
+
+def grid_cells(rendered: Any, block: tuple[int, int]) -> Any:
+    """Each channel's ranks of the grid's block of cells, centred as the grid places it."""
+    geometry = rendered.settings.geometry
+    rows, columns = block
+    top, left = geometry.rows_above - rows // 2, geometry.columns_left - columns // 2
+    return rendered.targets[0][:, top : top + rows, left : left + columns]
+
+
+def test_a_grids_colours_take_each_channels_nearest_level_and_its_levels_every_channel(
+    tmp_path: Path,
+) -> None:
+    path = tmp_path / "colours.txt"
+    path.write_text(COLOUR_GRID)
+    settings = RenderSettings(targets=(GridTarget(path),), colour=channel_rules("f3,f6,f6"), seed=2)
+    rendered = render(settings)
+    cells = grid_cells(rendered, (5, 8))
+    # Red #ff0000: f3's a3 in red, a1 in green and blue; cyan the other way round; orange
+    # (255, 160, 0) is a3, a2, a1; the level 2 is a2 in every channel; the rest black.
+    expected = {(1, 1): (3, 1, 1), (1, 4): (1, 2, 2), (3, 1): (3, 2, 1), (3, 4): (2, 2, 2)}
+    for (row, column), ranks in expected.items():
+        assert tuple(cells[:, row, column]) == ranks
+    assert tuple(cells[:, 0, 0]) == (1, 1, 1)
+    assert set(np.unique(rendered.targets[0][:, :, :1])) == {1}  # black around the block
+    colours = {tuple(c) for c in rendered.target_images[0].reshape(-1, 3).tolist()}
+    assert colours == {(0, 0, 0), (255, 0, 0), (0, 255, 255), (255, 255, 0), (128, 255, 255)}
+    assert any("'o' = #ffa000 is shown as yellow (#ffff00)" in note for note in rendered.notes), (
+        rendered.notes
+    )
+
+
+def test_a_grid_lies_on_the_background_colour_or_its_background_level(tmp_path: Path) -> None:
+    path = tmp_path / "colours.txt"
+    path.write_text(COLOUR_GRID)
+    on_white = render(
+        RenderSettings(
+            targets=(GridTarget(path),),
+            colour=channel_rules("f6"),
+            target_colours=TargetColours(background="white"),
+        )
+    )
+    assert tuple(grid_cells(on_white, (5, 8))[:, 0, 0]) == (2, 2, 2)
+    assert tuple(on_white.targets[0][:, 0, 0]) == (2, 2, 2)
+    at_level = render(
+        RenderSettings(targets=(GridTarget(path, background=2),), colour=channel_rules("f6"))
+    )
+    assert np.array_equal(at_level.targets[0], on_white.targets[0])
+    with pytest.raises(ShapeError, match=r"both the background level 2 .* and --background-colour"):
+        render(
+            RenderSettings(
+                targets=(GridTarget(path, background=2),),
+                colour=channel_rules("f6"),
+                target_colours=TargetColours(background="white"),
+            )
+        )
+    path.write_text("legend: r = #ff0000, . = background\n..r..\n")
+    with pytest.raises(ShapeError, match=r"every cell is red .*the background's colour"):
+        render(
+            RenderSettings(
+                targets=(GridTarget(path),),
+                colour=channel_rules("f6"),
+                target_colours=TargetColours(background="#f00"),
+            )
+        )
+
+
+def test_a_grid_of_levels_in_colour_is_as_it_was(tmp_path: Path) -> None:
+    path = tmp_path / "levels.txt"
+    path.write_text("..2..\n.222.\n..2..\n")
+    rendered = render(RenderSettings(targets=(GridTarget(path),), colour=channel_rules("f6")))
+    grey = render(RenderSettings(targets=(GridTarget(path),)))
+    assert all(np.array_equal(rendered.targets[0][c], grey.targets[0]) for c in range(3))
+    # A level is every channel's: f3's a3 in red alone is refused, as it was.
+    three = GridTarget(path, legend=(("2", 3), (".", "background")))
+    with pytest.raises(
+        ShapeError, match=r"line 1, column 3: '2' stands for level 3, outside 1\.\.2"
+    ):
+        render(RenderSettings(targets=(three,), colour=channel_rules("f3,f6,f6")))
+
+
+def test_in_grey_a_grids_and_a_patterns_colours_pick_levels_by_lightness_as_svg_fills(
+    tmp_path: Path,
+) -> None:
+    # f3 in grey: red (lightness 0.21) is a1, #777777 (0.47) a2, cyan (0.79) a3, as an SVG's
+    # fills of those colours are.
+    path = tmp_path / "colours.txt"
+    path.write_text("legend: r = red, g = #777777, c = cyan, . = background\nrgc\n")
+    grey = render(RenderSettings(targets=(GridTarget(path),), rules=BUILTIN_RULE_SETS["f3"]))
+    geometry = grey.settings.geometry
+    row, left = geometry.rows_above, geometry.columns_left - 1
+    assert grey.targets[0][row, left : left + 3].tolist() == [1, 2, 3]
+    drawing = tmp_path / "three.svg"
+    drawing.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 30 10"><rect width="10"'
+        ' height="10" fill="red"/><rect x="10" width="10" height="10" fill="#777777"/>'
+        '<rect x="20" width="10" height="10" fill="cyan"/></svg>'
+    )
+    svg = render(RenderSettings(targets=(SvgTarget(drawing),), rules=BUILTIN_RULE_SETS["f3"]))
+    assert set(np.unique(svg.targets[0])) == {1, 2, 3}
+    pattern = PatternTarget("stripes", colours=("cyan", "#777777", "red"))
+    stripes = render(RenderSettings(targets=(pattern,), rules=BUILTIN_RULE_SETS["f3"]))
+    columns = geometry.columns_left
+    assert stripes.targets[0][0, columns : columns + 3].tolist() == [3, 2, 1]
+
+
+def test_a_colour_pattern_cycles_through_its_colours_in_every_channel() -> None:
+    pattern = PatternTarget("checkerboard", period=2, colours=("red", "#00ffff"))
+    rendered = render(RenderSettings(targets=(pattern,), colour=channel_rules("f6"), seed=8))
+    geometry = rendered.settings.geometry
+    rows = np.arange(geometry.rows)[:, None] - geometry.rows_above
+    columns = np.arange(geometry.columns)[None, :] - geometry.columns_left
+    red = (rows // 2 + columns // 2) % 2 == 0
+    ranks = rendered.targets[0]
+    assert np.array_equal(ranks[0], np.where(red, 2, 1))
+    assert np.array_equal(ranks[1], np.where(red, 1, 2)) and np.array_equal(ranks[2], ranks[1])
+    again = render(RenderSettings(targets=(pattern,), colour=channel_rules("f6"), seed=8))
+    assert np.array_equal(again.bias_image, rendered.bias_image)
+    assert np.array_equal(again.trigger_images[0], rendered.trigger_images[0])
+    merged = PatternTarget("stripes", colours=("orange", "yellow", "black"))
+    notes = " ".join(render(RenderSettings(targets=(merged,), colour=channel_rules("f6"))).notes)
+    assert "pattern stripes: #ffa500 and yellow (#ffff00) are all shown as yellow" in notes
+
+
+def test_a_colour_grid_symbol_keeps_its_colours_over_a_colour_pattern(tmp_path: Path) -> None:
+    path = tmp_path / "symbol.txt"
+    path.write_text("legend: b = blue, . = background\nb.b\n")
+    pattern = PatternTarget("solid", colours=("yellow",), symbol=GridTarget(path))
+    rendered = render(RenderSettings(targets=(pattern,), colour=channel_rules("f6")))
+    geometry = rendered.settings.geometry
+    row, left = geometry.rows_above, geometry.columns_left - 1
+    cells = rendered.targets[0][:, row, left : left + 3]
+    assert cells.T.tolist() == [[1, 1, 2], [2, 2, 1], [1, 1, 2]]  # blue, yellow, blue
+    assert tuple(rendered.targets[0][:, 0, 0]) == (2, 2, 1)

@@ -172,7 +172,12 @@ def test_short_lines_are_background_whatever_the_legend(tmp_path: Path) -> None:
     [
         ("legend: # = 2\n#x\n", r"bad.txt line 2, column 2: 'x' is not in the legend \('#'\)"),
         ("legend: # = 0\n#\n", r"bad.txt line 1: legend '#' = '0': give a level >= 1"),
-        ("legend: # = light\n#\n", r"line 1: legend '#' = 'light': give a level >= 1 or"),
+        (
+            "legend: # = light\n#\n",
+            r"line 1: legend '#' = 'light': give a level >= 1, 'background' or a CSS colour",
+        ),
+        ("legend: # = #ff000080\n#\n", r"line 1: legend '#' = '#ff000080' is partly transparent"),
+        ("legend: # = rgb(255, 0\n#\n", r"line 1: cannot read the legend at '# = rgb\(255, 0'"),
         ("legend: # 2\n#\n", r"line 1: cannot read the legend at '# 2'"),
         ("legend: ## = 2\n#\n", r"line 1: cannot read the legend at '## = 2'"),
         ("legend:\n#\n", r"bad.txt line 1: an empty legend"),
