@@ -164,11 +164,14 @@
   const perChannel = (rules) =>
     Array.isArray(rules) || (typeof rules === "string" && rules.includes(","));
 
+  /** A target's keys that are lists written A/B: its levels, or its CSS colours. */
+  const SLASHED = ["levels", "colours"];
+
   /** @param {any} value @param {string} [key] @returns {string} */
   function shownValue(value, key) {
     if (value === undefined || value === null) return "";
     if (!Array.isArray(value)) return String(value);
-    return value.join(key === "size" ? "x" : key === "levels" ? "/" : ",");
+    return value.join(key === "size" ? "x" : SLASHED.includes(key || "") ? "/" : ",");
   }
 
   function fillSelects() {
@@ -224,8 +227,13 @@
     input.size = 8;
     input.value = shownValue(entry[key], key);
     input.addEventListener("input", () => {
+      const parts = input.value.split("/").map((part) => part.trim());
       const value =
-        key === "levels" ? input.value.split("/").map(numberOrText) : numberOrText(input.value);
+        key === "levels"
+          ? parts.map(numberOrText)
+          : key === "colours"
+            ? parts
+            : numberOrText(input.value);
       if (input.value.trim() === "") delete entry[key];
       else entry[key] = key === "text" ? input.value : value;
       changed();
@@ -260,7 +268,10 @@
     const area = document.createElement("textarea");
     area.id = id;
     area.rows = 3;
-    area.placeholder = kind === "grid" ? "an ASCII grid: digits 1-9" : "paste an SVG drawing";
+    area.placeholder =
+      kind === "grid"
+        ? "an ASCII grid: digits 1-9, or legend: r = #ff0000, . = background lines first"
+        : "paste an SVG drawing";
     const use = document.createElement("button");
     use.type = "button";
     use.textContent = "Use";
@@ -332,6 +343,7 @@
       row.append(pattern);
       labelled(row, "Period", keyInput(entry, "period", `period${suffix}`, "1"));
       labelled(row, "Levels", keyInput(entry, "levels", `levels${suffix}`, "A/B"));
+      labelled(row, "Colours", keyInput(entry, "colours", `colours${suffix}`, "red/cyan"));
     } else {
       const accept = { svg: ".svg", image: "image/*", grid: ".txt" };
       const uploadKind = /** @type {Record<string, string>} */ (UPLOADED)[kind];

@@ -288,3 +288,25 @@ def test_chromium_shows_every_image_with_the_greys_of_the_render(page: Page) -> 
         shown = rgba.reshape(image.shape[0], image.shape[1], 4)
         assert np.array_equal(shown[..., :3], image), name
         assert (shown[..., 3] == 255).all(), name
+
+
+@pytest.mark.slow
+def test_a_patterns_colours_field_draws_the_pattern_in_those_colours(page: Page) -> None:
+    small = {"title": "t", "targets": [{"pattern": "checkerboard"}], "seed": 1, "size": "400x300"}
+    page.evaluate(f"afterimageStudio.set({json.dumps(small | {'channels': 'rgb'})})")
+    settle(page)
+    page.fill("#colours", "red/#00ffff")
+    page.wait_for_function("(afterimageStudio.settings.targets[0].colours || []).length === 2")
+    settle(page)
+    assert page.evaluate("afterimageStudio.error") is None
+    assert page.evaluate("afterimageStudio.settings.targets[0]") == {
+        "pattern": "checkerboard",
+        "colours": ["red", "#00ffff"],
+    }
+    target = fetched_image(page, sources(page)["target-1"])
+    # The crosshair's cell (below and right of the centre) is the first colour, red.
+    assert target[150 + 12, 200 + 12].tolist() == [255, 0, 0]
+    assert target[150 + 12, 200 - 12].tolist() == [0, 255, 255]
+    colours = {tuple(c) for c in np.unique(target.reshape(-1, 3), axis=0).tolist()}
+    assert colours == {(255, 0, 0), (0, 255, 255)}
+    assert page.input_value("#colours") == "red/#00ffff"
