@@ -126,6 +126,12 @@ def test_options_apply_to_their_kinds() -> None:
         ("stripes:3:horizontal", PatternTarget("stripes", 3, "horizontal")),
         ("stripes:vertical:1/2/3", PatternTarget("stripes", 1, "vertical", (1, 2, 3))),
         ("solid:2", PatternTarget("solid", levels=(2,))),
+        (
+            "checkerboard:2:red/#00ffff",
+            PatternTarget("checkerboard", 2, colours=("red", "#00ffff")),
+        ),
+        ("stripes:horizontal:lime", PatternTarget("stripes", 1, "horizontal", colours=("lime",))),
+        ("solid:#ff0000", PatternTarget("solid", colours=("#ff0000",))),
     ],
 )
 def test_pattern_specs(spec: str, expected: PatternTarget) -> None:

@@ -13,7 +13,13 @@ from PIL import Image
 from shapes_helpers import SMALL
 
 from afterimage_video.errors import FitError, ShapeError
-from afterimage_video.shapes.grids.asciigrid import BACKGROUND, format_grid, parse_rank_grid
+from afterimage_video.shapes.grids.asciigrid import (
+    BACKGROUND,
+    LegendColour,
+    format_grid,
+    parse_legend_line,
+    parse_rank_grid,
+)
 from afterimage_video.shapes.target import GridTarget, target_grid, target_layer
 
 
@@ -264,3 +270,25 @@ def test_rows_of_spaces_are_kept_where_the_legend_gives_a_space_a_level(tmp_path
     plain.write_text("2112\n    \n  \n", encoding="utf-8")
     drawn = target_layer(GridTarget(plain), SMALL, 2).drawn
     assert np.nonzero(drawn)[0].max() - np.nonzero(drawn)[0].min() == 0
+
+
+def test_a_legend_names_colours_beside_levels_and_the_background() -> None:
+    entries = parse_legend_line(
+        " r = #ff0000, g = rgb(0, 128, 0), ',' = orange, 2 = 2, . = background", "g"
+    )
+    assert entries == [
+        ("r", LegendColour("#ff0000", (255, 0, 0))),
+        ("g", LegendColour("rgb(0, 128, 0)", (0, 128, 0))),
+        (",", LegendColour("orange", (255, 165, 0))),
+        ("2", 2),
+        (".", BACKGROUND),
+    ]
+
+
+def test_in_grey_a_legend_colour_is_the_level_its_lightness_is_nearest(tmp_path: Path) -> None:
+    path = tmp_path / "g.txt"
+    # f3's three levels: black and red (0.21) a1, grey 50 % (0.5) a2, yellow (0.93) a3.
+    path.write_text("legend: k = black, r = red, g = #808080, y = yellow\nkrgy\n")
+    ranks = target_grid(GridTarget(path), SMALL, 3)
+    row, left = SMALL.rows_above, SMALL.columns_left - 2
+    assert ranks[row, left : left + 4].tolist() == [1, 1, 2, 3]
