@@ -356,7 +356,8 @@ def checked_layer(
 _UNIFORM_CAUSE = {
     SvgTarget: "fills map to the background level",
     ImageTarget: "greys map to the background level",
-    GridTarget: "characters all stand for the background's level",
+    GridTarget: "characters all stand for the background's level (in grey a legend colour"
+    " stands for the level its lightness is nearest; --channels rgb draws it in colour)",
 }
 _UNIFORM_CAUSE_FIX = {
     SvgTarget: "lighter or darker colours",

@@ -292,3 +292,10 @@ def test_in_grey_a_legend_colour_is_the_level_its_lightness_is_nearest(tmp_path:
     ranks = target_grid(GridTarget(path), SMALL, 3)
     row, left = SMALL.rows_above, SMALL.columns_left - 2
     assert ranks[row, left : left + 4].tolist() == [1, 1, 2, 3]
+
+
+def test_in_grey_a_grid_whose_colours_all_fall_to_the_background_says_why(tmp_path: Path) -> None:
+    path = tmp_path / "g.txt"
+    path.write_text("legend: r = red, . = background\n.r.\n")  # red's lightness 0.21: f6's a1
+    with pytest.raises(ShapeError, match=r"every cell is at level 1.*lightness.*--channels rgb"):
+        target_grid(GridTarget(path), SMALL, 2)
