@@ -13,7 +13,13 @@ from PIL import Image
 from shapes_helpers import SMALL
 
 from afterimage_video.errors import FitError, ShapeError
-from afterimage_video.shapes.grids.asciigrid import BACKGROUND, format_grid, parse_rank_grid
+from afterimage_video.shapes.grids.asciigrid import (
+    BACKGROUND,
+    LegendColour,
+    format_grid,
+    parse_legend_line,
+    parse_rank_grid,
+)
 from afterimage_video.shapes.target import GridTarget, target_grid, target_layer
 
 
@@ -172,7 +178,12 @@ def test_short_lines_are_background_whatever_the_legend(tmp_path: Path) -> None:
     [
         ("legend: # = 2\n#x\n", r"bad.txt line 2, column 2: 'x' is not in the legend \('#'\)"),
         ("legend: # = 0\n#\n", r"bad.txt line 1: legend '#' = '0': give a level >= 1"),
-        ("legend: # = light\n#\n", r"line 1: legend '#' = 'light': give a level >= 1 or"),
+        (
+            "legend: # = light\n#\n",
+            r"line 1: legend '#' = 'light': give a level >= 1, 'background' or a CSS colour",
+        ),
+        ("legend: # = #ff000080\n#\n", r"line 1: legend '#' = '#ff000080' is partly transparent"),
+        ("legend: # = rgb(255, 0\n#\n", r"line 1: cannot read the legend at '# = rgb\(255, 0'"),
         ("legend: # 2\n#\n", r"line 1: cannot read the legend at '# 2'"),
         ("legend: ## = 2\n#\n", r"line 1: cannot read the legend at '## = 2'"),
         ("legend:\n#\n", r"bad.txt line 1: an empty legend"),
@@ -259,3 +270,32 @@ def test_rows_of_spaces_are_kept_where_the_legend_gives_a_space_a_level(tmp_path
     plain.write_text("2112\n    \n  \n", encoding="utf-8")
     drawn = target_layer(GridTarget(plain), SMALL, 2).drawn
     assert np.nonzero(drawn)[0].max() - np.nonzero(drawn)[0].min() == 0
+
+
+def test_a_legend_names_colours_beside_levels_and_the_background() -> None:
+    entries = parse_legend_line(
+        " r = #ff0000, g = rgb(0, 128, 0), ',' = orange, 2 = 2, . = background", "g"
+    )
+    assert entries == [
+        ("r", LegendColour("#ff0000", (255, 0, 0))),
+        ("g", LegendColour("rgb(0, 128, 0)", (0, 128, 0))),
+        (",", LegendColour("orange", (255, 165, 0))),
+        ("2", 2),
+        (".", BACKGROUND),
+    ]
+
+
+def test_in_grey_a_legend_colour_is_the_level_its_lightness_is_nearest(tmp_path: Path) -> None:
+    path = tmp_path / "g.txt"
+    # f3's three levels: black and red (0.21) a1, grey 50 % (0.5) a2, yellow (0.93) a3.
+    path.write_text("legend: k = black, r = red, g = #808080, y = yellow\nkrgy\n")
+    ranks = target_grid(GridTarget(path), SMALL, 3)
+    row, left = SMALL.rows_above, SMALL.columns_left - 2
+    assert ranks[row, left : left + 4].tolist() == [1, 1, 2, 3]
+
+
+def test_in_grey_a_grid_whose_colours_all_fall_to_the_background_says_why(tmp_path: Path) -> None:
+    path = tmp_path / "g.txt"
+    path.write_text("legend: r = red, . = background\n.r.\n")  # red's lightness 0.21: f6's a1
+    with pytest.raises(ShapeError, match=r"every cell is at level 1.*lightness.*--channels rgb"):
+        target_grid(GridTarget(path), SMALL, 2)
