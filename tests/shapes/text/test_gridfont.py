@@ -449,19 +449,35 @@ def ocr_image(word: str) -> Image.Image:
     return Image.fromarray(grey).filter(ImageFilter.GaussianBlur(OCR_BLUR_PX))
 
 
-def read_word(image: Image.Image, workdir: Path) -> str:
-    path = workdir / "word.png"
-    image.save(path)
-    command = [tesseract(), str(path), "stdout", "--psm", "13"]
+def read_words(images: list[Image.Image], workdir: Path) -> list[str]:
+    """What tesseract reads in each image, each a page of one run (its model loaded once,
+    not once an image): a list of the images' files as its input, the pages' text parted
+    by form feeds."""
+    paths = []
+    for index, image in enumerate(images):
+        paths.append(workdir / f"word-{index}.png")
+        image.save(paths[-1])
+    listing = workdir / "words.txt"
+    listing.write_text("".join(f"{path}\n" for path in paths), encoding="utf-8")
+    command = [tesseract(), str(listing), "stdout", "--psm", "13"]
     env = {**os.environ, "OMP_THREAD_LIMIT": "1"}
     result = subprocess.run(command, capture_output=True, text=True, check=True, env=env)
-    return result.stdout.strip()
+    pages = result.stdout.split("\f")
+    assert len(pages) in (len(images), len(images) + 1), result.stdout  # a last form feed
+    return [page.strip() for page in pages[: len(images)]]
+
+
+@pytest.fixture(scope="module")
+def tesseract_reads(tmp_path_factory: pytest.TempPathFactory) -> dict[str, str]:
+    words = OCR_WORDS + NARROWED_OCR_WORDS
+    reads = read_words([ocr_image(word) for word in words], tmp_path_factory.mktemp("ocr"))
+    return dict(zip(words, reads, strict=True))
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("word", OCR_WORDS + NARROWED_OCR_WORDS)
-def test_tesseract_reads_the_word(word: str, tmp_path: Path) -> None:
-    assert read_word(ocr_image(word), tmp_path) == word
+def test_tesseract_reads_the_word(word: str, tesseract_reads: dict[str, str]) -> None:
+    assert tesseract_reads[word] == word
 
 
 @pytest.mark.parametrize("word", NARROWED_OCR_WORDS)
