@@ -26,7 +26,7 @@ PLUGIN_INSTALLED := $(PLUGIN)/node_modules/.installed-by-npm-ci
 NODE_BIN := node_modules/.bin
 NPM_INSTALLED := node_modules/.installed-by-npm-ci
 
-.PHONY: test test-sweep test-latest checks python-checks js-checks videos lock lock-upgrade gallery vendor clean
+.PHONY: test test-sweep test-latest checks python-checks js-checks js-lint js-types videos lock lock-upgrade gallery vendor clean
 
 $(NPM_INSTALLED): package-lock.json package.json
 	npm ci --no-audit --no-fund --loglevel=error
@@ -61,11 +61,12 @@ test-latest: $(UV)
 	$(UV) pip install --python .venv-latest --upgrade --editable . --group dev
 	$(MAKE) --no-print-directory checks BIN=.venv-latest/bin
 
-# The Python and the JavaScript checks side by side (each is mostly one process: mypy on
-# one core, npm ci, ESLint and tsc on the other), then pytest on every core.
+# The Python and the JavaScript checks side by side (mypy; ESLint; tsc and the Node tests:
+# each mostly one process, the three on two cores), then pytest on every core.
 checks:
 	sh tools/ensure-test-tools
-	$(MAKE) --no-print-directory -j2 --output-sync=target python-checks js-checks BIN=$(BIN)
+	$(MAKE) --no-print-directory -j3 --output-sync=target python-checks js-lint js-types \
+		BIN=$(BIN)
 	$(BIN)/pytest -q -n auto -m "not sweep"
 
 python-checks:
@@ -73,8 +74,12 @@ python-checks:
 	$(BIN)/ruff format --check $(LINTED)
 	$(BIN)/mypy afterimage_video
 
-js-checks: $(NPM_INSTALLED) $(PLUGIN_INSTALLED)
+js-checks: js-lint js-types
+
+js-lint: $(NPM_INSTALLED) $(PLUGIN_INSTALLED)
 	$(NODE_BIN)/eslint --max-warnings 0 $(JS_LINTED)
+
+js-types: $(NPM_INSTALLED) $(PLUGIN_INSTALLED)
 	$(NODE_BIN)/tsc --project tsconfig.json
 	$(NODE_BIN)/tsc --project js/plugin-afterimage/tsconfig.json
 	$(NODE_BIN)/tsc --project tsconfig.study.json

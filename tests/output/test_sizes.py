@@ -196,9 +196,10 @@ def test_dnxhr_codes_a_size_that_is_not_whole_macroblocks(width: int, height: in
 
 # HEVC: every even width modulo 8 (x265's smallest block) at heights likewise, a rendered
 # checkerboard, whose P copies drifted at 18x16, 258x122 and 1002x600. The largest in squares
-# of 8: squares of 4 make x265 code it four times, down to crf 6, to keep its greys.
-HEVC_SIZES = [(16 + 2 * k, 16 + 2 * (3 - k % 4), 4) for k in range(8)]
-HEVC_SIZES += [(258, 122, 4), (1002, 600, 8)]
+# of 8 (squares of 4 make x265 code it four times, down to crf 6, to keep its greys), and in
+# make test-sweep: seconds of encoding for a case the small ones share.
+HEVC_SIZES = [(16 + 2 * k, 16 + 2 * (3 - k % 4), 4) for k in range(8)] + [(258, 122, 4)]
+HEVC_SIZES += [pytest.param(1002, 600, 8, marks=pytest.mark.sweep)]
 
 
 @pytest.mark.parametrize(("width", "height", "square"), HEVC_SIZES)
