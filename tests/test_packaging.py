@@ -121,11 +121,12 @@ def test_the_lock_pins_every_dependency_and_tool_the_project_names() -> None:
         assert re.fullmatch(r"\d+(\.\d+)*", locked[name]), requirement
 
 
-CHECK_RECIPES = ("python-checks", "js-checks", "checks")  # in the order they run their tools
+# In the order they run their tools.
+CHECK_RECIPES = ("python-checks", "js-lint", "js-types", "checks")
 
 
 def make_checks() -> list[str]:
-    """The commands of the Makefile's checks (python-checks, js-checks, then checks's
+    """The commands of the Makefile's checks (python-checks, js-lint, js-types, then checks's
     pytest), as run in the virtualenv and with the npm packages of node_modules/."""
     makefile = (ROOT / "Makefile").read_text(encoding="utf-8")
     linted = re.search(r"^LINTED := (.+)$", makefile, re.MULTILINE)

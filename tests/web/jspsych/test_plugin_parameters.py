@@ -194,12 +194,13 @@ const jsPsych = initJsPsych();
 window.jsPsych = jsPsych;
 const s = Object.values(afterimageStudy.stimuli)[0];
 jsPsych.run([{ type: jsPsychAfterimage, bias: s.bias, triggers: s.triggers, surround: s.surround,
-               bias_seconds: 0.1, trigger_seconds: 0.1, response: "keys", choices: ["f"],
+               bias_seconds: 0.1, trigger_seconds: 20, response: "keys", choices: ["f"],
                refresh_samples: 10 }]).then(() => { window.finished = true; });
 """
 
 
 def test_a_colour_study_shows_its_surround_in_colour(open_page: OpenPage, tmp_path: Path) -> None:
+    """The trigger stays up until F (a long trigger: a busy machine's polling sees it)."""
     folder = tmp_path / "study"
     preset = ["colour-red-word-seen-in-cyan", "--bias-seconds", "1"]
     assert main(["jspsych", *preset, "-o", str(folder)]) == 0
