@@ -36,10 +36,17 @@ $(PLUGIN_INSTALLED): $(PLUGIN)/package-lock.json $(PLUGIN)/package.json
 	cd $(PLUGIN) && npm ci --no-audit --no-fund --loglevel=error --ignore-scripts
 	touch $(PLUGIN_INSTALLED)
 
+# Straight into the folder by the Python's own pip (a virtualenv first costs seconds); where
+# that Python has no pip (Debian's without python3-pip), through a virtualenv's.
+PIP_UV := install --isolated --quiet --disable-pip-version-check --require-hashes --no-deps \
+	-r tools/uv-requirements.txt
 $(UV): tools/uv-requirements.txt
-	$(PYTHON) -m venv $(TOOLS)
-	$(TOOLS)/bin/pip install --isolated --quiet --disable-pip-version-check \
-		--require-hashes -r tools/uv-requirements.txt
+	rm -rf $(TOOLS)
+	if $(PYTHON) -m pip --version >/dev/null 2>&1; then \
+		PIP_ROOT_USER_ACTION=ignore $(PYTHON) -m pip $(PIP_UV) --target $(TOOLS); \
+	else \
+		$(PYTHON) -m venv $(TOOLS) && $(TOOLS)/bin/pip $(PIP_UV); \
+	fi
 	touch $(UV)
 
 test: $(UV)
