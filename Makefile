@@ -37,16 +37,14 @@ $(PLUGIN_INSTALLED): $(PLUGIN)/package-lock.json $(PLUGIN)/package.json
 	touch $(PLUGIN_INSTALLED)
 
 # Straight into the folder by the Python's own pip (a virtualenv first costs seconds); where
-# that Python has no pip (Debian's without python3-pip), through a virtualenv's.
+# that fails (Debian's Python without python3-pip, an older pip), through a virtualenv's,
+# which says what went wrong if anything still does.
 PIP_UV := install --isolated --quiet --disable-pip-version-check --require-hashes --no-deps \
 	-r tools/uv-requirements.txt
 $(UV): tools/uv-requirements.txt
 	rm -rf $(TOOLS)
-	if $(PYTHON) -m pip --version >/dev/null 2>&1; then \
-		PIP_ROOT_USER_ACTION=ignore $(PYTHON) -m pip $(PIP_UV) --target $(TOOLS); \
-	else \
-		$(PYTHON) -m venv $(TOOLS) && $(TOOLS)/bin/pip $(PIP_UV); \
-	fi
+	$(PYTHON) -m pip $(PIP_UV) --root-user-action=ignore --target $(TOOLS) 2>/dev/null \
+		|| { rm -rf $(TOOLS) && $(PYTHON) -m venv $(TOOLS) && $(TOOLS)/bin/pip $(PIP_UV); }
 	touch $(UV)
 
 test: $(UV)
