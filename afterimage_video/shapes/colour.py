@@ -189,6 +189,16 @@ def _refuse_levels(spec: TargetSpec, fields: Sequence[str]) -> None:
         raise ShapeError(message)
 
 
+def _text_cells(spec: TextTarget, geometry: Geometry, context: ColourContext) -> ColourGridCells:
+    """A word's cells in --text-colour (white), the rest at a1: a pattern's symbol."""
+    _refuse_levels(spec, ("level", "background"))
+    word = context.option("--text-colour", WHITE)
+    shape = target_layer(replace(spec, level=2, background=1), geometry, 2)
+    drawn = shape.ranks == 2
+    named = ((f"the text colour {colour_name(word)}", word),)
+    return ColourGridCells(_where(drawn, context.ranks_of(word), (1, 1, 1)), drawn, named)
+
+
 def _text_layer(spec: TextTarget, geometry: Geometry, context: ColourContext) -> ColourLayer:
     _refuse_levels(spec, ("level", "background"))
     word = context.option("--text-colour", WHITE)
@@ -212,6 +222,16 @@ def _text_layer(spec: TextTarget, geometry: Geometry, context: ColourContext) ->
 
 
 def _svg_layer(spec: SvgTarget, geometry: Geometry, context: ColourContext) -> ColourLayer:
+    cells, background = _svg_cells(spec, geometry, context)
+    given = [("its background " + colour_name(background), background), *cells.colours]
+    return ColourLayer(cells.ranks, tuple(merge_notes(spec.label, given, context)))
+
+
+def _svg_cells(
+    spec: SvgTarget, geometry: Geometry, context: ColourContext
+) -> tuple[ColourGridCells, RGB]:
+    """A drawing's cells, each in the colour that covers most of it, the rest in its
+    background's colour; and that colour."""
     from afterimage_video.shapes.fit import no_cell_hint, place_drawing
     from afterimage_video.shapes.raster.paint import paint_cells
     from afterimage_video.shapes.raster.raster import union_bounds
@@ -243,10 +263,9 @@ def _svg_layer(spec: SvgTarget, geometry: Geometry, context: ColourContext) -> C
         message = f"{spec.label} covers no cell: {no_cell_hint(spec.fit)}"
         raise FitError(message)
     table = np.array(palette, dtype=np.int64)  # palette index - 1 -> each channel's rank
-    grid = np.moveaxis(table[layer.ranks - 1], -1, 0)
-    given = [("its background " + colour_name(background), background)]
-    given += [(colour_name(paint.colour), paint.colour) for paint in drawing.paints]
-    return ColourLayer(np.ascontiguousarray(grid), tuple(merge_notes(spec.label, given, context)))
+    grid = np.ascontiguousarray(np.moveaxis(table[layer.ranks - 1], -1, 0))
+    given = tuple((colour_name(paint.colour), paint.colour) for paint in drawing.paints)
+    return ColourGridCells(grid, layer.drawn, given), background
 
 
 def _image_layer(spec: ImageTarget, geometry: Geometry, context: ColourContext) -> ColourLayer:
@@ -397,12 +416,18 @@ def _pattern_layer(spec: PatternTarget, geometry: Geometry, context: ColourConte
         notes = merge_notes(spec.label, given, context)
     if spec.symbol is None:
         return ColourLayer(ranks, tuple(notes))
-    if isinstance(spec.symbol, GridTarget):
-        cells = _grid_cells(spec.symbol, geometry, context, (1, 1, 1))
+    symbol = spec.symbol
+    if isinstance(symbol, GridTarget | TextTarget | SvgTarget):  # in their colours
+        if isinstance(symbol, GridTarget):
+            cells = _grid_cells(symbol, geometry, context, (1, 1, 1))
+        elif isinstance(symbol, TextTarget):
+            cells = _text_cells(symbol, geometry, context)
+        else:
+            cells = _svg_cells(symbol, geometry, context)[0]
         drawn, symbol_ranks = cells.drawn, cells.ranks
-        notes += merge_notes(spec.symbol.label, cells.colours, context)
-    else:  # other symbols are drawn at their levels in every channel alike
-        layer = target_layer(spec.symbol, geometry, common)
+        notes += merge_notes(symbol.label, cells.colours, context)
+    else:  # a bitmap is drawn at its levels in every channel alike
+        layer = target_layer(symbol, geometry, common)
         drawn, symbol_ranks = layer.drawn, np.stack([layer.ranks] * 3)
         notes += layer.notes
     return ColourLayer(np.where(drawn, symbol_ranks, ranks).astype(np.int64), tuple(notes))

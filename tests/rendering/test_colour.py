@@ -341,3 +341,31 @@ def test_a_colour_grid_symbol_keeps_its_colours_over_a_colour_pattern(tmp_path: 
     cells = rendered.targets[0][:, row, left : left + 3]
     assert cells.T.tolist() == [[1, 1, 2], [2, 2, 1], [1, 1, 2]]  # blue, yellow, blue
     assert tuple(rendered.targets[0][:, 0, 0]) == (2, 2, 1)
+
+
+def test_a_word_or_a_drawing_as_a_symbol_keeps_its_colours_over_a_colour_pattern(
+    tmp_path: Path,
+) -> None:
+    """The word in --text-colour, a drawing in its fills, each laid over the pattern's
+    colours as a grid symbol is; a word's cells are those of the same word drawn alone."""
+    pattern = PatternTarget("solid", colours=("yellow",), symbol=TextTarget("hi"))
+    on_blue = TargetColours(text="blue")
+    rendered = render(
+        RenderSettings(targets=(pattern,), colour=channel_rules("f6"), target_colours=on_blue)
+    )
+    alone = render(RenderSettings(targets=(TextTarget("hi"),), colour=channel_rules("f6")))
+    word = alone.targets[0][0] == 2  # white on black: the word's cells in every channel
+    ranks = rendered.targets[0]
+    assert word.any() and not word.all()
+    for channel, (inside, outside) in enumerate([(1, 2), (1, 2), (2, 1)]):  # blue on yellow
+        assert np.array_equal(ranks[channel], np.where(word, inside, outside)), channel
+    drawing = tmp_path / "dot.svg"
+    drawing.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10">'
+        '<rect x="3" y="3" width="4" height="4" fill="red"/></svg>'
+    )
+    dotted = PatternTarget("solid", colours=("cyan",), symbol=SvgTarget(drawing))
+    ranks = render(RenderSettings(targets=(dotted,), colour=channel_rules("f6"))).targets[0]
+    red = (ranks[0] == 2) & (ranks[1] == 1) & (ranks[2] == 1)
+    cyan = (ranks[0] == 1) & (ranks[1] == 2) & (ranks[2] == 2)
+    assert red.any() and cyan.any() and (red | cyan).all()
