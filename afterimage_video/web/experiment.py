@@ -148,17 +148,7 @@ def experiment_data(
         "columns": list(COLUMNS),  # of the results' CSV, which the analysis reads back
         "images": images,
         "stimuli": stimuli,
-        "blocks": [
-            {
-                "name": block.name,
-                "kind": block.kind,
-                "title": block.title,
-                "instructions": block.instructions,
-                "order": block.order,
-                "stimuli": list(block.stimuli),
-            }
-            for block in design.blocks
-        ],
+        "blocks": blocks_data(design),
     }
 
 
@@ -166,3 +156,18 @@ def experiment_html(
     design: Design, overrides: Overrides = Overrides(), allow_outside: bool = False
 ) -> str:
     return page_html("experiment.html", experiment_data(design, overrides, allow_outside))
+
+
+def blocks_data(design: Design) -> list[dict[str, Any]]:
+    """The design's blocks as the experiment page and a jsPsych study read them."""
+    return [
+        {
+            "name": block.name,
+            "kind": block.kind,
+            "title": block.title,
+            "instructions": block.instructions,
+            "order": block.order,
+            "stimuli": list(block.stimuli),
+        }
+        for block in design.blocks
+    ]

@@ -16,6 +16,7 @@ from afterimage_video.output.timing.timeline import bias_duration, trigger_durat
 from afterimage_video.web.design import CONDITIONS, Design
 from afterimage_video.web.experiment import (
     Overrides,
+    blocks_data,
     condition_timing,
     render_stimulus,
     target_word,
@@ -45,17 +46,7 @@ def design_data(design: Design, overrides: Overrides, targets: dict[str, Any]) -
             for condition in CONDITIONS
         },
         "stimuli": targets,
-        "blocks": [
-            {
-                "name": block.name,
-                "kind": block.kind,
-                "title": block.title,
-                "instructions": block.instructions,
-                "order": block.order,
-                "stimuli": list(block.stimuli),
-            }
-            for block in design.blocks
-        ],
+        "blocks": blocks_data(design),
     }
 
 
